@@ -1,0 +1,133 @@
+"""The ``guidedog`` command line (``cli.md``).
+
+Each subcommand lives in a module of its own that exposes ``register(subparsers)``: it adds its
+parser and sets ``run(config, args) -> int`` as the parser's ``func``. This module only builds
+the parser, loads the configuration once, and maps errors to exit statuses: 2 for bad input,
+3 for a device that did not answer, 1 for anything else (the traceback only with ``--debug``).
+Nothing but the requested output goes to stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+import traceback
+from collections.abc import Sequence
+from typing import Any
+
+from app import __version__
+from app.config import Config, load_config
+from app.errors import GuidedogError, InputError
+
+# Modules that register subcommands, in the order ``--help`` lists them. A module that is not
+# there yet (its issue has not landed) is skipped, so no subcommand is ever a stub.
+COMMAND_MODULES = (
+    "app.console.command",
+    "app.analysis.command",
+    "app.sim.command",
+    "app.evaluate.command",
+    "app.hardware.command",
+    "app.trial.command",
+    "app.bench",
+    "app.speech.command",
+)
+
+log = logging.getLogger("guidedog")
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise InputError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def common_flags() -> argparse.ArgumentParser:
+    """The flags every subcommand takes (``cli.md``: common flags)."""
+    common = argparse.ArgumentParser(add_help=False)
+    group = common.add_argument_group("common options")
+    group.add_argument("--config", metavar="FILE", default=argparse.SUPPRESS,
+                       help="YAML file merged over config/default.yaml")
+    group.add_argument("--voice", metavar="NAME", default=argparse.SUPPRESS,
+                       help="voice profile from voices/ (default, fast, slow ...)")
+    group.add_argument("--speech", choices=["espeak", "speechd", "text", "record",
+                                            "espeak-to-wav", "none"],
+                       default=argparse.SUPPRESS, help="speech backend")
+    group.add_argument("--quiet", action="store_true", default=argparse.SUPPRESS,
+                       help="print and say only what was asked for")
+    group.add_argument("--seed", type=int, metavar="N", default=argparse.SUPPRESS,
+                       help="seed of RANSAC and of the simulated noise")
+    group.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="tracebacks and debug logging on stderr")
+    return common
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The whole parser, with every subcommand that exists."""
+    common = common_flags()
+    parser = _Parser(prog="guidedog", parents=[common],
+                     description="A virtual guide dog: a spinning laser scans the room; "
+                                 "speech and plain text describe it, hazards first.")
+    parser.add_argument("--version", action="version", version=f"guidedog {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name and name.startswith(exc.name):
+                continue
+            raise
+        module.register(sub, common)
+    return parser
+
+
+def overrides_from(args: argparse.Namespace) -> dict[str, Any]:
+    """The configuration keys that command-line flags set."""
+    over: dict[str, Any] = {}
+    if getattr(args, "voice", None) is not None:
+        over.setdefault("speech", {})["voice"] = args.voice
+    if getattr(args, "speech", None) is not None:
+        over.setdefault("speech", {})["backend"] = args.speech
+    if getattr(args, "seed", None) is not None:
+        over.setdefault("analysis", {})["seed"] = args.seed
+    if getattr(args, "quiet", False):
+        over["quiet"] = True
+    if getattr(args, "debug", False):
+        over["debug"] = True
+    for key, value in getattr(args, "config_overrides", {}).items():
+        section, _, name = key.partition(".")
+        over.setdefault(section, {})[name] = value
+    return over
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    logging.basicConfig(level=logging.DEBUG if debug else logging.WARNING, stream=sys.stderr,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.command is None:
+            args = parser.parse_args([*argv, "browse"])
+        config: Config = load_config(getattr(args, "config", None), overrides_from(args))
+        return int(args.func(config, args) or 0)
+    except GuidedogError as exc:
+        if debug:
+            traceback.print_exc()
+        print(f"guidedog: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("guidedog: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 1
+    except Exception as exc:
+        if debug:
+            traceback.print_exc()
+        print(f"guidedog: internal error: {type(exc).__name__}: {exc} "
+              "(run again with --debug for the traceback)", file=sys.stderr)
+        return 1

@@ -1,0 +1,309 @@
+"""Typed, frozen configuration, loaded once and passed in.
+
+``config/default.yaml`` is the one place where defaults live; every key in it is commented.
+``load_config`` merges, in this order, the default file, an optional ``--config FILE`` and the
+command-line overrides, then checks every value against the dataclasses below: an unknown key,
+a wrong type or a value out of range raises :class:`~app.errors.ConfigError` with one line that
+names the file, the key path, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, get_args, get_origin
+
+import yaml
+
+from app.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_CONFIG = ROOT / "config" / "default.yaml"
+
+
+def _rng(lo: float | None = None, hi: float | None = None, *, open_lo: bool = False) -> Any:
+    """Field metadata for a numeric range check (``open_lo``: the lower bound is excluded)."""
+    return field(metadata={"min": lo, "max": hi, "open_lo": open_lo})
+
+
+@dataclass(frozen=True)
+class SourcesConfig:
+    """Where scans come from."""
+
+    default_scene: str
+    laser_port: str
+    servo_port: str
+    laser_baudrate: int = _rng(1)
+    servo_baudrate: int = _rng(1)
+    servo_id: int = _rng(0, 252)
+    timeout_s: float = _rng(0, 60, open_lo=True)
+
+
+@dataclass(frozen=True)
+class ScannerConfig:
+    """Geometry, timing, noise and calibration of the spinning scanner (``scanner.md``)."""
+
+    beams: int = _rng(3, 1081)
+    front_step: int = _rng(0, 1080)
+    step_deg: float = _rng(0, 1, open_lo=True)
+    line_period_ms: float = _rng(0, 1000, open_lo=True)
+    step_time_us: float = _rng(0, 1000, open_lo=True)
+    sweep_deg: float = _rng(0, 250.92, open_lo=True)
+    sweep_time_s: float = _rng(0, 600, open_lo=True)
+    servo_deg_per_unit: float = _rng(0, 1, open_lo=True)
+    servo_start_position: int = _rng(0, 4095)
+    phi_sign: int = _rng(-1, 1)
+    servo_zero_deg: float = _rng(-180, 180)
+    optical_offset_m: tuple[float, float] = _rng(-0.2, 0.2)
+    axis_tilt_deg: tuple[float, float] = _rng(-10, 10)
+    min_range_m: float = _rng(0, 5)
+    max_range_m: float = _rng(0, 100, open_lo=True)
+    noise_sigma_m: float = _rng(0, 0.1)
+    noise_sigma_far_m: float = _rng(0, 0.1)
+    noise_max_m: float = _rng(0, 0.2)
+    noise_max_far_m: float = _rng(0, 0.2)
+    far_range_m: float = _rng(0, 100, open_lo=True)
+    dropout: float = _rng(0, 0.5)
+
+
+@dataclass(frozen=True)
+class AnalysisConfig:
+    """Parameters of every step of the analysis pipeline."""
+
+    up: Literal["sensor_z", "largest_plane"]
+    voxel_size_m: float = _rng(0.005, 1)
+    ransac_distance_m: float = _rng(0.001, 0.5)
+    ransac_iterations: int = _rng(10, 100000)
+    ransac_sample_points: int = _rng(100, 1000000)
+    max_planes: int = _rng(1, 50)
+    min_plane_points: int = _rng(3)
+    min_plane_fraction: float = _rng(0, 1)
+    horizontal_tolerance_deg: float = _rng(0, 45)
+    vertical_tolerance_deg: float = _rng(0, 45)
+    ramp_max_deg: float = _rng(0, 45)
+    min_sensor_height_m: float = _rng(0, 10)
+    floor_tolerance_m: float = _rng(0.001, 0.5)
+    obstacle_min_height_m: float = _rng(0.005, 1)
+    z_max_m: float = _rng(0.1, 10, open_lo=True)
+    grid_resolution_m: float = _rng(0.01, 1)
+    grid_radius_m: float = _rng(1, 100)
+    min_obstacle_points: int = _rng(1)
+    seed: int = _rng(0)
+    threads: int = _rng(0, 256)
+
+
+@dataclass(frozen=True)
+class SpeechConfig:
+    """How guidedog speaks."""
+
+    backend: Literal["espeak", "speechd", "text", "record", "espeak-to-wav", "none"]
+    voice: str
+    language: Literal["en", "es", "nb"]
+    direction: Literal["clock", "sides", "degrees"]
+    units: Literal["metres", "steps"]
+    step_length_m: float = _rng(0.2, 1.5)
+    merge_window_s: float = _rng(0, 60)
+    wav_dir: str = ""
+    voices_dir: str = ""
+
+
+@dataclass(frozen=True)
+class ConsoleConfig:
+    """The accessible console."""
+
+    mode: Literal["self-voicing", "screen-reader", "speech-only"]
+    keys: dict[str, str]
+    step_m: float = _rng(0.05, 5)
+    turn_deg: float = _rng(1, 180)
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """Trial and session logging."""
+
+    log_dir: str
+    fsync: bool
+
+
+@dataclass(frozen=True)
+class Config:
+    """The whole merged configuration."""
+
+    sources: SourcesConfig
+    scanner: ScannerConfig
+    analysis: AnalysisConfig
+    speech: SpeechConfig
+    console: ConsoleConfig
+    trial: TrialConfig
+    quiet: bool = False
+    debug: bool = False
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such configuration file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read it ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ConfigError(f"{path}: not valid YAML{where}; expected a mapping of keys") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of sections at the top, found "
+                          f"{type(data).__name__}")
+    return data
+
+
+def _merge(base: dict[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict) and key != "keys":
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _type_name(tp: Any) -> str:
+    origin = get_origin(tp)
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in get_args(tp))
+    if origin is tuple:
+        return f"a list of {len(get_args(tp))} numbers"
+    if origin is dict:
+        return "a mapping of names to strings"
+    return {int: "a whole number", float: "a number", str: "a string", bool: "true or false"}.get(
+        tp, str(tp))
+
+
+def _coerce(value: Any, tp: Any, where: str) -> Any:
+    """Check ``value`` against the annotation ``tp``; return it in the dataclass's type."""
+    origin = get_origin(tp)
+    bad = ConfigError(f"{where} = {value!r}: expected {_type_name(tp)}")
+    if origin is Literal:
+        if value not in get_args(tp):
+            raise bad
+        return value
+    if origin is tuple:
+        args = get_args(tp)
+        if not isinstance(value, list | tuple) or len(value) != len(args):
+            raise bad
+        return tuple(_coerce(v, a, where) for v, a in zip(value, args, strict=True))
+    if origin is dict:
+        if not isinstance(value, dict) or not all(
+                isinstance(k, str) and isinstance(v, str) for k, v in value.items()):
+            raise bad
+        return types.MappingProxyType(dict(value))
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise bad
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise bad
+        return value
+    raise bad  # pragma: no cover - an annotation this loader does not know
+
+
+def _check_range(value: Any, meta: Mapping[str, Any], where: str) -> None:
+    lo, hi, open_lo = meta.get("min"), meta.get("max"), meta.get("open_lo", False)
+    if lo is None and hi is None:
+        return
+    values = value if isinstance(value, tuple) else (value,)
+    for v in values:
+        too_low = lo is not None and (v <= lo if open_lo else v < lo)
+        too_high = hi is not None and v > hi
+        if too_low or too_high:
+            low = "" if lo is None else (f"> {lo}" if open_lo else f">= {lo}")
+            high = "" if hi is None else f"<= {hi}"
+            allowed = " and ".join(s for s in (low, high) if s)
+            raise ConfigError(f"{where} = {value!r}: out of range; expected a value {allowed}")
+
+
+def _build(cls: type, data: Any, path: str, origin_of: Any) -> Any:
+    origin = origin_of(path)
+    where = f"{origin}: {path}" if path else origin
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping of keys, found {data!r}")
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        key = f"{path}.{unknown[0]}" if path else unknown[0]
+        raise ConfigError(f"{origin_of(key)}: {key}: unknown key; expected one of "
+                          + ", ".join(sorted(names)))
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        key = f"{path}.{f.name}" if path else f.name
+        if f.name not in data:
+            if f.default is not dataclasses.MISSING:
+                continue
+            raise ConfigError(f"{origin}: {key}: missing; every key must be set "
+                              f"(see {DEFAULT_CONFIG.name})")
+        tp = hints[f.name]
+        if dataclasses.is_dataclass(tp):
+            kwargs[f.name] = _build(tp, data[f.name], key, origin_of)
+            continue
+        value = _coerce(data[f.name], tp, f"{origin_of(key)}: {key}")
+        _check_range(value, f.metadata, f"{origin_of(key)}: {key}")
+        kwargs[f.name] = value
+    return cls(**kwargs)
+
+
+def _origin_of(key: str, layers: list[tuple[str, Mapping[str, Any]]]) -> str:
+    """Name the last layer that set ``key``: the file or the flag a bad value came from."""
+    if not key:
+        return layers[-1][0]
+    for name, layer in reversed(layers):
+        node: Any = layer
+        for part in key.split("."):
+            if not isinstance(node, Mapping) or part not in node:
+                break
+            node = node[part]
+        else:
+            return name
+    return layers[0][0]
+
+
+def load_config(path: str | Path | None = None,
+                overrides: Mapping[str, Any] | None = None) -> Config:
+    """Load ``config/default.yaml``, merge ``path`` and ``overrides`` over it, and check it.
+
+    Args:
+        path: an optional YAML file given with ``--config``.
+        overrides: nested mapping from command-line flags, e.g. ``{"speech": {"voice": "fast"}}``.
+
+    Returns:
+        The frozen :class:`Config`.
+
+    Raises:
+        ConfigError: with one line naming the file, the key path, the value and what is allowed.
+    """
+    layers: list[tuple[str, Mapping[str, Any]]] = [(str(DEFAULT_CONFIG),
+                                                    _read_yaml(DEFAULT_CONFIG))]
+    if path is not None:
+        layers.append((str(path), _read_yaml(Path(path))))
+    if overrides:
+        layers.append(("command line", overrides))
+    merged: dict[str, Any] = {}
+    for _, layer in layers:
+        merged = _merge(merged, layer)
+    return _build(Config, merged, "", lambda key: _origin_of(key, layers))

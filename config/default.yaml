@@ -1,0 +1,181 @@
+# guidedog default configuration. Every key must be set here; a file given with --config
+# (and then the command-line flags) is merged over it. An unknown key, a wrong type or a value
+# out of range stops the program with one line naming the file and the key.
+
+sources:
+  # The scene file the console and `analyze` use when no source is given (relative to the
+  # project root, or absolute).
+  default_scene: scenes/seminar_room.yaml
+  # Serial port of the Hokuyo UTM-30LX: a device path, a pseudo-terminal or a pyserial URL
+  # (socket://host:port). Empty: no scanner configured, the default scene is used.
+  laser_port: ""
+  # Serial port of the Dynamixel EX-106+ servo (a device path or a pseudo-terminal).
+  servo_port: ""
+  # Laser bit rate (no effect over USB; 115200 by convention).
+  laser_baudrate: 115200
+  # Servo bit rate (EX-106+ factory default: 57600).
+  servo_baudrate: 57600
+  # Servo id on the Dynamixel bus (factory default 1).
+  servo_id: 1
+  # Seconds to wait for a device's answer before it counts as gone.
+  timeout_s: 1.0
+
+scanner:
+  # Beams per scan line: SCIP steps 0..1080 of the UTM-30LX.
+  beams: 1081
+  # The step that points along the servo axis (straight up): SCIP AFRT.
+  front_step: 540
+  # Degrees between two beams of a line.
+  step_deg: 0.25
+  # Milliseconds between the starts of two lines (2400 rpm: 25 ms, 40 lines a second).
+  line_period_ms: 25.0
+  # Microseconds between two beams of one line (18.8 ms for 1081 steps).
+  step_time_us: 17.36
+  # Degrees the servo turns during one sweep.
+  sweep_deg: 180.0
+  # Seconds one sweep takes (7.5 s: 300 lines, about 324,000 rays).
+  sweep_time_s: 7.5
+  # Degrees per servo position unit (EX-106+: 250.92 degrees over 4096 units).
+  servo_deg_per_unit: 0.0612598
+  # Servo position (0..4095) at the start of the sweep, where phi is 0 (sensor +x).
+  servo_start_position: 579
+  # Sign of phi: +1 when the servo's increasing position turns the laser counter-clockwise
+  # seen from above, -1 otherwise (it depends on the mounting).
+  phi_sign: 1
+  # Calibration: degrees to add to phi so that phi 0 is the scanner's forward.
+  servo_zero_deg: 0.0
+  # Calibration: offset of the laser's optical centre from the servo axis, in metres:
+  # [radial, along the axis].
+  optical_offset_m: [0.0, 0.0]
+  # Calibration: tilt of the servo axis from the sensor frame's z, degrees [about x, about y].
+  axis_tilt_deg: [0.0, 0.0]
+  # Returns nearer than this (metres) count as no return (UTM-30LX: about 0.1 m).
+  min_range_m: 0.1
+  # Returns beyond this (metres) count as no return (UTM-30LX: 30 m).
+  max_range_m: 30.0
+  # Range noise, one sigma in metres, under far_range_m and beyond it.
+  noise_sigma_m: 0.01
+  noise_sigma_far_m: 0.017
+  # The largest range error in metres, under far_range_m and beyond it.
+  noise_max_m: 0.03
+  noise_max_far_m: 0.05
+  # Where the far noise starts, metres.
+  far_range_m: 10.0
+  # Fraction of beams that randomly return nothing.
+  dropout: 0.01
+
+analysis:
+  # Which way is up before the floor is found: sensor_z (the spinning mount keeps the axis
+  # near vertical) or largest_plane (a depth camera's cloud: the largest plane's normal).
+  up: sensor_z
+  # Voxel edge of the downsampling grid, metres (the paper keeps under 30 % of the points).
+  voxel_size_m: 0.04
+  # RANSAC: a point within this distance (metres) of a plane is one of its inliers.
+  ransac_distance_m: 0.03
+  # RANSAC hypotheses per plane (all are evaluated: probability 1.0, deterministic).
+  ransac_iterations: 400
+  # RANSAC hypotheses are scored on an evenly spaced subset of this many points; the plane
+  # is then refit on all its inliers.
+  ransac_sample_points: 6000
+  # Stop after this many planes.
+  max_planes: 12
+  # Stop when the best remaining plane has fewer points than this ...
+  min_plane_points: 150
+  # ... or holds less than this fraction of the downsampled cloud.
+  min_plane_fraction: 0.01
+  # A plane is horizontal when its normal is within this many degrees of up.
+  horizontal_tolerance_deg: 8.0
+  # A plane is vertical (a wall) when its normal is within this many degrees of level.
+  vertical_tolerance_deg: 10.0
+  # A sloped plane below the scanner up to this steepness (degrees) can be a ramp.
+  ramp_max_deg: 15.0
+  # The floor must lie at least this far (metres) below the scanner.
+  min_sensor_height_m: 0.2
+  # A point within this height (metres) of the floor plane is floor.
+  floor_tolerance_m: 0.04
+  # Points higher than this above the floor (metres) are obstacles ...
+  obstacle_min_height_m: 0.05
+  # ... up to z_max (metres); higher things cannot be walked into (the paper's Zmax).
+  z_max_m: 2.0
+  # Floor map cell size, metres.
+  grid_resolution_m: 0.1
+  # The floor map covers this radius around the user, metres.
+  grid_radius_m: 10.0
+  # A cell is an obstacle when at least this many points lie in it.
+  min_obstacle_points: 2
+  # Seed of RANSAC and of the simulator's noise: the same input gives the same model.
+  seed: 0
+  # Threads for Open3D (0: all cores).
+  threads: 0
+
+speech:
+  # espeak (the espeak-ng program), speechd (speech-dispatcher), text (print only),
+  # record (log each utterance with its times), espeak-to-wav (record and write WAV files),
+  # none.
+  backend: espeak
+  # Voice profile name, from voices/*.yaml.
+  voice: default
+  # Language of the messages: en (English), es (Spanish), nb (Norwegian Bokmaal).
+  language: en
+  # Directions as clock (12 o'clock ahead), sides (left, right, ahead) or degrees.
+  direction: clock
+  # Distances in metres or in steps of step_length_m.
+  units: metres
+  # Length of one walking step, metres (for units: steps).
+  step_length_m: 0.7
+  # The same message again within this many seconds is merged with the first.
+  merge_window_s: 2.0
+  # Folder for espeak-to-wav output (empty: a temporary folder).
+  wav_dir: ""
+  # Folder of voice profiles (empty: voices/ in the project).
+  voices_dir: ""
+
+console:
+  # self-voicing (speech and text), screen-reader (text only, for a screen reader to speak),
+  # speech-only (no text).
+  mode: self-voicing
+  # Metres one arrow-key step walks in a simulated scene, and degrees one turn turns.
+  step_m: 0.5
+  turn_deg: 30.0
+  # The key map: key name -> action.
+  keys:
+    s: scan
+    h: next_hazard
+    H: previous_hazard
+    d: next_door
+    D: previous_door
+    o: next_object
+    O: previous_object
+    w: next_wall
+    W: previous_wall
+    n: next_window
+    N: previous_window
+    "1": level_1
+    "2": level_2
+    "3": level_3
+    "4": level_4
+    "5": level_5
+    "6": level_6
+    e: elements_list
+    enter: details
+    space: around_me
+    a: ahead
+    r: repeat
+    R: history
+    escape: stop_speech
+    "+": faster
+    "-": slower
+    "?": help
+    k: learn
+    up: step_forward
+    down: step_back
+    left: turn_left
+    right: turn_right
+    g: guide
+    q: quit
+
+trial:
+  # Folder for session logs when none is given (relative to the working folder).
+  log_dir: logs
+  # fsync every log line as it is written (crash-safe logs).
+  fsync: true
