@@ -75,6 +75,7 @@ class AnalysisConfig:
     """Parameters of every step of the analysis pipeline."""
 
     up: Literal["sensor_z", "largest_plane"]
+    ransac_method: Literal["local", "open3d"]
     voxel_size_m: float = _rng(0.005, 1)
     ransac_distance_m: float = _rng(0.001, 0.5)
     ransac_iterations: int = _rng(10, 100000)

@@ -68,6 +68,9 @@ analysis:
   # Which way is up before the floor is found: sensor_z (the spinning mount keeps the axis
   # near vertical) or largest_plane (a depth camera's cloud: the largest plane's normal).
   up: sensor_z
+  # RANSAC hypotheses: local (the second and third point drawn near the first, which finds
+  # small planes such as a short wall) or open3d (Open3D's segment_plane, uniform draws).
+  ransac_method: local
   # Voxel edge of the downsampling grid, metres (the paper keeps under 30 % of the points).
   voxel_size_m: 0.04
   # RANSAC: a point within this distance (metres) of a plane is one of its inliers.

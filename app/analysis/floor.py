@@ -1,0 +1,144 @@
+"""Plane roles, floor selection and the user frame (paper steps 3 and 4).
+
+The floor is the plane the user stands on: horizontal (or, when there is no level floor, a
+ramp), below the scanner, and holding the most points near the scanner's foot. It is not simply
+the lowest plane: outdoors the road beyond a kerb is lower than the pavement the user is on,
+and the bottom of a stairwell is lower than the landing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.analysis.planes import Plane, fit_plane
+from app.config import AnalysisConfig
+
+NEAR_RADIUS_M = 3.0      # the floor's support is counted within this distance of the foot
+
+
+@dataclass(frozen=True)
+class Floor:
+    """The selected floor: unit ``normal`` (up, sensor frame), ``offset`` (= sensor height)."""
+
+    normal: np.ndarray
+    offset: float
+    kind: str
+    plane: int
+    points: int
+
+
+@dataclass(frozen=True)
+class UserFrame:
+    """The user frame: ``axes`` rows are x (ahead), y (left), z (up) in the sensor frame;
+    ``origin`` is the sensor-frame point on the floor below the scanner."""
+
+    axes: np.ndarray
+    origin: np.ndarray
+
+    def to_user(self, points: np.ndarray) -> np.ndarray:
+        """Sensor-frame ``(N, 3)`` points in the user frame."""
+        return (points - self.origin) @ self.axes.T
+
+    def to_sensor(self, points: np.ndarray) -> np.ndarray:
+        """User-frame ``(N, 3)`` points in the sensor frame."""
+        return points @ self.axes + self.origin
+
+
+def up_hint(planes: list[Plane], cfg: AnalysisConfig,
+            gravity: np.ndarray | None) -> np.ndarray:
+    """Which way is roughly up before the floor is known.
+
+    A gravity vector (pointing down) wins; else ``cfg.up``: the sensor's z axis, or the largest
+    plane's normal turned toward the scanner (a depth camera looking at the floor).
+    """
+    if gravity is not None:
+        g = -np.asarray(gravity, dtype=np.float64)
+        return g / np.linalg.norm(g)
+    if cfg.up == "largest_plane" and planes:
+        p = planes[0]
+        return p.normal if p.offset >= 0 else -p.normal
+    return np.array([0.0, 0.0, 1.0])
+
+
+def _near_support(points: np.ndarray, plane: Plane) -> int:
+    """How many of the plane's points lie within NEAR_RADIUS_M of the scanner's foot on it."""
+    pts = points[plane.inliers]
+    foot = -plane.offset * plane.normal
+    rel = pts - foot
+    rel -= np.outer(rel @ plane.normal, plane.normal)
+    return int((np.einsum("ij,ij->i", rel, rel) < NEAR_RADIUS_M**2).sum())
+
+
+def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
+                 cfg: AnalysisConfig) -> tuple[list[str], Floor | None, int | None]:
+    """Give each plane a role and choose the floor and the ceiling.
+
+    Args:
+        points: the cloud the planes were found in.
+        planes: the planes, in the order found.
+        up: the rough up direction (sensor frame, unit).
+        cfg: thresholds.
+
+    Returns:
+        ``(roles, floor, ceiling_index)``: a role per plane (floor, ceiling, wall, other), the
+        selected :class:`Floor` (refit on its points near the scanner) or None, and the index
+        of the ceiling plane or None.
+    """
+    oriented = [p.oriented(up) for p in planes]
+    cos_h = np.cos(np.deg2rad(cfg.horizontal_tolerance_deg))
+    sin_v = np.sin(np.deg2rad(cfg.vertical_tolerance_deg))
+    cos_r = np.cos(np.deg2rad(cfg.ramp_max_deg))
+    roles = []
+    for p in oriented:
+        c = float(p.normal @ up)
+        roles.append("wall" if abs(c) < sin_v else "other")
+
+    def best(cands: list[int]) -> int | None:
+        scored = [(_near_support(points, oriented[i]), -oriented[i].offset, i) for i in cands]
+        scored = [s for s in scored if s[0] >= max(20, cfg.min_plane_points // 4)]
+        return max(scored)[2] if scored else None
+
+    below = [i for i, p in enumerate(oriented) if p.offset >= cfg.min_sensor_height_m]
+    level = [i for i in below if float(oriented[i].normal @ up) >= cos_h]
+    chosen = best(level)
+    kind = "floor"
+    if chosen is None:
+        sloped = [i for i in below if float(oriented[i].normal @ up) >= cos_r]
+        chosen = best(sloped)
+        kind = "ramp"
+    above = [i for i, p in enumerate(oriented)
+             if p.offset <= -0.3 and float(p.normal @ up) >= cos_h]
+    ceiling = max(above, key=lambda i: len(oriented[i].inliers)) if above else None
+    if ceiling is not None:
+        roles[ceiling] = "ceiling"
+    floor = None
+    if chosen is not None:
+        roles[chosen] = "floor"
+        p = oriented[chosen]
+        pts = points[p.inliers]
+        foot = -p.offset * p.normal
+        rel = pts - foot
+        rel -= np.outer(rel @ p.normal, p.normal)
+        near = np.einsum("ij,ij->i", rel, rel) < (2 * NEAR_RADIUS_M) ** 2
+        normal, offset = fit_plane(pts[near] if near.sum() >= 50 else pts)
+        if normal @ up < 0:
+            normal, offset = -normal, -offset
+        if kind == "floor" and ceiling is None:
+            kind = "ground"
+        floor = Floor(normal=normal, offset=offset, kind=kind, plane=chosen,
+                      points=len(p.inliers))
+    return roles, floor, ceiling
+
+
+def user_frame(floor: Floor) -> UserFrame:
+    """The user frame of ``scene-model.md``: origin on the floor below the scanner, z the floor
+    normal, x the sensor's forward axis projected on the floor, y = z x x (left)."""
+    z = floor.normal
+    x = np.array([1.0, 0.0, 0.0]) - z[0] * z
+    if np.linalg.norm(x) < 1e-6:       # the sensor looks straight down: take its y instead
+        x = np.array([0.0, 1.0, 0.0]) - z[1] * z
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return UserFrame(axes=np.stack([x, y, z]), origin=-floor.offset * z)

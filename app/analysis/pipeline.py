@@ -1,0 +1,189 @@
+"""The analysis engine: one sensor-frame cloud in, one scene model out.
+
+:func:`analyze` runs the paper's pipeline, each step a function of its own with its parameters
+in :class:`~app.config.AnalysisConfig`: voxel-grid downsampling, repeated RANSAC planes, plane
+roles and floor selection, the user frame, the projection to the floor map, then the detectors
+that add walls (and, with scene understanding, hazards, doors, windows, objects). The per-step
+timings go into the model as in the paper's Table 1.
+
+With ``fast=True`` it stops once the floor and the map are known (the paper's own proposal for
+quicker warnings): RANSAC looks only below the scanner and stops at the first floor.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.analysis.floor import Floor, UserFrame, assign_roles, up_hint, user_frame
+from app.analysis.grid import FloorGrid, project
+from app.analysis.planes import Plane, detect_planes
+from app.analysis.voxel import voxel_downsample
+from app.analysis.walls import WallSegment, wall_items, wall_segments
+from app.config import AnalysisConfig
+
+SCHEMA = "guidedog.scene-model/1"
+
+
+@dataclass
+class Analysis:
+    """Everything one analysis found: the scene model and the arrays behind it.
+
+    The detectors of scene understanding read the arrays (the downsampled cloud in the user
+    frame, the plane each point belongs to, the floor map's layers) and add to ``model``.
+    """
+
+    model: dict[str, Any]
+    points: np.ndarray
+    planes: list[Plane]
+    roles: list[str]
+    floor: Floor | None
+    frame: UserFrame | None
+    user_points: np.ndarray | None = None
+    plane_of: np.ndarray | None = None
+    grid: FloorGrid | None = None
+    walls: list[WallSegment] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+Detector = Callable[[Analysis, AnalysisConfig], None]
+
+
+def _r(v: float, nd: int = 4) -> float:
+    return round(float(v), nd)
+
+
+def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
+            gravity: np.ndarray | None = None, fast: bool = False,
+            detectors: tuple[Detector, ...] | None = None,
+            load_ms: float | None = None) -> Analysis:
+    """Analyse one sensor-frame cloud.
+
+    Args:
+        points: ``(N, 3)`` sensor-frame points, metres (NaNs already dropped).
+        cfg: the analysis settings.
+        source: ``{"kind": scene|file|scanner, "name": ...}`` for the model.
+        gravity: an optional gravity vector (pointing down) in the sensor frame.
+        fast: stop once the floor and the map are known.
+        detectors: functions run after the map, each adding to the model (default: the
+            scene-understanding detectors; none in fast mode).
+        load_ms: how long loading took, reported as ``timings_ms.load``.
+
+    Returns:
+        The :class:`Analysis`; ``analysis.model`` is the scene model.
+    """
+    t_start = time.perf_counter()
+    timings: dict[str, float] = {}
+
+    def lap(name: str, t0: float) -> float:
+        now = time.perf_counter()
+        timings[name] = round((now - t0) * 1000.0, 3)
+        return now
+
+    t = time.perf_counter()
+    down, _ = voxel_downsample(points, cfg.voxel_size_m)
+    t = lap("downsample", t)
+
+    up0 = up_hint([], cfg, gravity)
+    candidates = None
+    done = None
+    if fast:
+        candidates = down @ up0 < -cfg.min_sensor_height_m
+
+        def done(found: list[Plane]) -> bool:
+            return assign_roles(down, found, up_hint(found, cfg, gravity), cfg)[1] is not None
+    planes = detect_planes(down, cfg, cfg.seed, done=done, candidates=candidates)
+    for k, p in enumerate(planes, 1):
+        timings[f"plane_{k}"] = round(p.ms, 3)
+    t = lap("planes", t)
+
+    up = up_hint(planes, cfg, gravity)
+    roles, floor, ceiling = assign_roles(down, planes, up, cfg)
+    frame = user_frame(floor) if floor is not None else None
+    t = lap("floor", t)
+
+    analysis = Analysis(model={}, points=down, planes=planes, roles=roles, floor=floor,
+                        frame=frame, timings=timings)
+    if frame is not None:
+        analysis.user_points = frame.to_user(down)
+        plane_of = np.full(len(down), -1, dtype=np.int32)
+        for k, p in enumerate(planes):
+            plane_of[p.inliers] = k
+        analysis.plane_of = plane_of
+        analysis.grid = project(analysis.user_points, cfg)
+    t = lap("projection", t)
+
+    if frame is not None and not fast:
+        vertical = [k for k, r in enumerate(roles) if r == "wall"]
+        analysis.walls = wall_segments(analysis.user_points, [planes[k].inliers for k in vertical],
+                                       vertical)
+        t = lap("walls", t)
+        for detector in (default_detectors() if detectors is None else detectors):
+            detector(analysis, cfg)
+            t = lap(getattr(detector, "timing_name", detector.__name__), t)
+
+    timings["total"] = round((time.perf_counter() - t_start) * 1000.0, 3)
+    if load_ms is not None:
+        timings["load"] = round(load_ms, 3)
+    analysis.model = build_model(analysis, source, len(points), ceiling, fast)
+    return analysis
+
+
+def default_detectors() -> tuple[Detector, ...]:
+    """The scene-understanding detectors, when that package is present."""
+    try:
+        from app.understanding import DETECTORS
+    except ModuleNotFoundError as exc:
+        if exc.name and exc.name.startswith("app.understanding"):
+            return ()
+        raise
+    return DETECTORS
+
+
+def build_model(a: Analysis, source: dict[str, Any], n_points: int, ceiling: int | None,
+                fast: bool) -> dict[str, Any]:
+    """The scene model (``scene-model.md``) of an analysis."""
+    up = a.floor.normal if a.floor is not None else None
+    planes = []
+    for k, (p, role) in enumerate(zip(a.planes, a.roles, strict=True)):
+        q = p.oriented(up) if up is not None else p
+        planes.append({"id": f"plane-{k + 1}", "role": role,
+                       "normal_sensor": [_r(v, 5) for v in q.normal],
+                       "offset_sensor": _r(q.offset), "points": len(p.inliers)})
+    floor = None
+    ceiling_model = None
+    grid = None
+    if a.floor is not None:
+        floor = {"normal_sensor": [_r(v, 5) for v in a.floor.normal],
+                 "offset_sensor": _r(a.floor.offset), "kind": a.floor.kind,
+                 "points": a.floor.points, "plane": f"plane-{a.floor.plane + 1}"}
+        if ceiling is not None:
+            c = a.planes[ceiling].oriented(a.floor.normal)
+            ceiling_model = {"height": _r(a.floor.offset - c.offset, 3),
+                             "points": len(c.inliers)}
+        rows, origin = a.grid.rows() if a.grid is not None else ([], (0.0, 0.0))
+        grid = {"resolution": a.grid.spec.resolution if a.grid is not None else 0.1,
+                "origin": [_r(origin[0], 3), _r(origin[1], 3)], "rows": rows}
+    model = {
+        "schema": SCHEMA,
+        "source": {"kind": source.get("kind", "file"), "name": str(source.get("name", "")),
+                   "points": int(n_points)},
+        "frame": "user",
+        "sensor_height": _r(a.floor.offset, 4) if a.floor is not None else None,
+        "floor": floor,
+        "ceiling": ceiling_model,
+        "planes": planes,
+        "walls": wall_items(a.walls),
+        "doors": [], "windows": [], "hazards": [], "objects": [],
+        "grid": grid,
+        "timings_ms": dict(a.timings),
+        "stats": {"input_points": int(n_points), "downsampled_points": len(a.points),
+                  "planes": len(a.planes), "fast": fast},
+    }
+    for key, value in a.model.items():   # what the detectors added
+        model[key] = value
+    return model

@@ -1,0 +1,182 @@
+"""Plane detection by repeated RANSAC (paper step 2), seeded and deterministic.
+
+The paper runs RANSAC about six times, each time removing the best plane's inliers. Plain
+RANSAC draws its three points uniformly, so it finds a plane holding a fraction ``f`` of the
+remaining points with probability ``1 - (1 - f**3)**iterations``: a wall with 3 % of the points
+is found in one run of 400 hypotheses 1 % of the time, which is why the paper's stop rule ("a
+plane holds 30 % of what is left") ends early on real rooms (``analysis.md`` §0.6).
+
+The default method (``local``) draws the second and third point from the coarse cell of the
+first, so a hypothesis lies on a plane with probability close to ``f``, and scores every
+hypothesis on an evenly spaced subset at once (one matrix product); the winner is refit by
+least squares on all its inliers. ``open3d`` runs Open3D's own ``segment_plane`` on the same
+subset, reseeded before every call with ``probability=1.0``, for comparison. Both give the same
+planes for the same input and seed, whatever the thread count.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.config import AnalysisConfig
+
+
+@dataclass(frozen=True)
+class Plane:
+    """One detected plane.
+
+    Attributes:
+        normal: ``(3,)`` unit normal, sensor frame (sign as fitted; see ``oriented``).
+        offset: ``d`` in ``normal . p + d = 0``.
+        inliers: indices of its points in the cloud that was segmented.
+        ms: time its detection took, milliseconds.
+    """
+
+    normal: np.ndarray
+    offset: float
+    inliers: np.ndarray
+    ms: float
+
+    def oriented(self, up: np.ndarray) -> Plane:
+        """The same plane with its normal turned to point along ``up`` (or toward it)."""
+        if float(self.normal @ up) >= 0:
+            return self
+        return Plane(-self.normal, -self.offset, self.inliers, self.ms)
+
+
+def fit_plane(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """Least-squares plane through ``(N, 3)`` points: the unit normal and the offset."""
+    centroid = points.mean(axis=0)
+    x = points - centroid
+    _, vecs = np.linalg.eigh(x.T @ x)
+    normal = vecs[:, 0]
+    return normal, float(-normal @ centroid)
+
+
+def _subset(n: int, size: int) -> np.ndarray:
+    """Evenly spaced indices of at most ``size`` out of ``n``: deterministic, spread out."""
+    if n <= size:
+        return np.arange(n)
+    return np.linspace(0, n - 1, size).astype(np.int64)
+
+
+class _CellIndex:
+    """Points sorted by coarse cell, so that neighbours of any point can be drawn at once."""
+
+    def __init__(self, points: np.ndarray, cell: float):
+        k = np.floor(points / cell).astype(np.int64)
+        k -= k.min(axis=0)
+        dims = k.max(axis=0) + 1
+        self.key = (k[:, 0] * dims[1] + k[:, 1]) * dims[2] + k[:, 2]
+        self.order = np.argsort(self.key, kind="stable")
+
+    def groups(self, alive: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For the alive points: their indices in cell order, each one's cell start and size."""
+        idx = self.order[alive[self.order]]
+        keys = self.key[idx]
+        first = np.empty(len(idx), dtype=bool)
+        first[:1] = True
+        np.not_equal(keys[1:], keys[:-1], out=first[1:])
+        starts = np.flatnonzero(first)
+        sizes = np.diff(np.append(starts, len(idx)))
+        group = np.cumsum(first) - 1
+        return idx, starts[group], sizes[group]
+
+
+def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
+                rng: np.random.Generator, cfg: AnalysisConfig) -> tuple[np.ndarray,
+                                                                       float] | None:
+    idx, start, size = cells.groups(alive)
+    m = len(idx)
+    h = cfg.ransac_iterations
+    seeds = rng.integers(0, m, h)
+    j1 = start[seeds] + (rng.random(h) * size[seeds]).astype(np.int64)
+    j2 = start[seeds] + (rng.random(h) * size[seeds]).astype(np.int64)
+    a, b, c = points[idx[seeds]], points[idx[j1]], points[idx[j2]]
+    normals = np.cross(b - a, c - a)
+    norm = np.linalg.norm(normals, axis=1)
+    good = norm > 1e-4
+    if not good.any():
+        return None
+    normals = normals[good] / norm[good, None]
+    offsets = -np.einsum("ij,ij->i", normals, a[good])
+    sample = points[idx[_subset(m, cfg.ransac_sample_points)]].astype(np.float32)
+    dist = np.abs(sample @ normals.T.astype(np.float32) + offsets.astype(np.float32))
+    score = (dist < cfg.ransac_distance_m).sum(axis=0)
+    best = int(np.argmax(score))
+    return normals[best], float(offsets[best])
+
+
+def _best_open3d(points: np.ndarray, alive: np.ndarray, seed: int,
+                 cfg: AnalysisConfig) -> tuple[np.ndarray, float] | None:
+    import open3d as o3d
+
+    idx = np.flatnonzero(alive)
+    sample = points[idx[_subset(len(idx), cfg.ransac_sample_points)]]
+    if len(sample) < 3:
+        return None
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(sample))
+    o3d.utility.random.seed(seed)
+    model, _ = cloud.segment_plane(cfg.ransac_distance_m, 3, cfg.ransac_iterations,
+                                   probability=1.0)
+    normal = np.asarray(model[:3], dtype=np.float64)
+    scale = float(np.linalg.norm(normal))
+    return normal / scale, float(model[3]) / scale
+
+
+def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
+                  done: Callable[[list[Plane]], bool] | None = None,
+                  candidates: np.ndarray | None = None) -> list[Plane]:
+    """Find planes one after another, each time removing the best one's inliers.
+
+    Stops after ``cfg.max_planes`` planes, when the best remaining plane holds fewer than
+    ``cfg.min_plane_points`` points or less than ``cfg.min_plane_fraction`` of the cloud, or
+    when ``done(planes)`` says so (the fast mode stops once the floor is known).
+
+    Args:
+        points: ``(N, 3)`` downsampled cloud.
+        cfg: the analysis settings.
+        seed: the seed; plane ``k`` uses ``seed + k``.
+        done: an optional stop test called after each plane.
+        candidates: optional boolean mask of the points to segment (default: all).
+
+    Returns:
+        The planes in the order found.
+    """
+    n = len(points)
+    alive = np.ones(n, dtype=bool) if candidates is None else candidates.copy()
+    need = max(cfg.min_plane_points, int(cfg.min_plane_fraction * n), 3)
+    cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) if cfg.ransac_method == "local" \
+        else None
+    planes: list[Plane] = []
+    for k in range(cfg.max_planes):
+        t0 = time.perf_counter()
+        if alive.sum() < need:
+            break
+        if cells is not None:
+            found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg)
+        else:
+            found = _best_open3d(points, alive, seed + k, cfg)
+        if found is None:
+            break
+        normal, offset = found
+        idx = np.flatnonzero(alive)
+        pts = points[idx]
+        inl = np.abs(pts @ normal + offset) < cfg.ransac_distance_m
+        for _ in range(2):
+            if inl.sum() < 3:
+                break
+            normal, offset = fit_plane(pts[inl])
+            inl = np.abs(pts @ normal + offset) < cfg.ransac_distance_m
+        if inl.sum() < need:
+            break
+        members = idx[inl]
+        alive[members] = False
+        planes.append(Plane(normal, offset, members, (time.perf_counter() - t0) * 1000.0))
+        if done is not None and done(planes):
+            break
+    return planes

@@ -1,0 +1,1 @@
+"""Scoring the analysis against ground truth: ``guidedog evaluate``."""

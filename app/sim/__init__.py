@@ -1,0 +1,1 @@
+"""The simulated scanner: scene files, labelled meshes, the cast scan and the ground truth."""

@@ -1,0 +1,47 @@
+"""``guidedog simulate``: the simulated scan of a scene, written as a cloud file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from app.cloud_io import FORMATS, write_cloud
+from app.config import Config
+from app.errors import InputError
+from app.sources import resolve_path
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "simulate", parents=[common], help="simulate a scan of a scene and write the cloud",
+        description="Cast the spinning scanner's real scan pattern (1081 beams a line, 40 lines "
+                    "a second, the servo turning 180 degrees) at a scene file and write the "
+                    "sensor-frame cloud. The same --seed gives the same file, byte for byte.",
+        epilog="example: guidedog simulate scenes/seminar_room.yaml --out room.ply "
+               "--labels room-labels.npy --seed 3")
+    p.add_argument("scene", metavar="SCENE", help="a scene file (scenes/*.yaml)")
+    p.add_argument("--out", required=True, metavar="CLOUD",
+                   help="the cloud file to write: " + ", ".join(FORMATS) + " by extension")
+    p.add_argument("--labels", metavar="FILE.npy",
+                   help="also write what each point hit (floor, wall, chair ...) as a .npy "
+                        "array of strings, one per point")
+    p.set_defaults(func=run)
+
+
+def run(config: Config, args: argparse.Namespace) -> int:
+    from app.sim.simulator import Simulator
+
+    if args.labels and Path(args.labels).suffix.lower() != ".npy":
+        raise InputError(f"--labels {args.labels}: expected a .npy file name")
+    sim = Simulator.from_scene_file(resolve_path(args.scene), config)
+    cloud = sim.scan(seed=config.analysis.seed)
+    write_cloud(args.out, cloud.points)
+    if args.labels:
+        np.save(args.labels, cloud.labels.astype("U16"), allow_pickle=False)
+    if not config.quiet:
+        print(f"Simulated {sim.scene.name}: {len(cloud):,} points written to {args.out}",
+              file=sys.stderr)
+    return 0

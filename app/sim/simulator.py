@@ -1,0 +1,176 @@
+"""The simulated spinning scanner: the real scan pattern cast at a scene's meshes.
+
+The servo turns at constant speed; its position is read (whole units, as the EX-106+ reports
+it) once a line, and each beam's angle is interpolated from those reads at the beam's own time,
+exactly as the hardware path does. The beams are cast with Open3D's ``RaycastingScene`` from the
+scanner's pose (its position, height, yaw and tilt in the scene), the range noise and drop-outs
+of ``scanner.md`` are added, and the lines go through the shared :func:`app.scan.lines.assemble`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import open3d as o3d
+
+from app.config import Config, ScannerConfig
+from app.scan.lines import Cloud, ScanLines, assemble, beam_rays, beam_times_ms, concat
+from app.scan.lines import interpolate_phi as _interp
+from app.sim.meshes import Part, scene_parts
+from app.sim.scene import ScannerPose, Scene, load_scene
+
+NO_HIT = "none"
+
+
+def pose_matrix(pose: ScannerPose) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation and translation from the sensor frame to the world for a scanner pose.
+
+    The tilt is [pitch, roll] in degrees: pitch turns about the sensor's y axis (positive tips
+    the forward axis down), roll about its x axis (positive lifts the left side).
+    """
+    yaw, pitch, roll = (math.radians(a) for a in (pose.yaw, *pose.tilt))
+    rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0],
+                   [0, 0, 1]])
+    ry = np.array([[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0],
+                   [-math.sin(pitch), 0, math.cos(pitch)]])
+    rx = np.array([[1, 0, 0], [0, math.cos(roll), -math.sin(roll)],
+                   [0, math.sin(roll), math.cos(roll)]])
+    return rz @ ry @ rx, np.array([pose.position[0], pose.position[1], pose.height])
+
+
+class Simulator:
+    """Casts the spinning scanner's beams at one scene.
+
+    Args:
+        scene: the loaded scene.
+        geom: the scanner's geometry, timing, noise and calibration.
+        pose: where the scanner stands (default: the scene's own scanner pose).
+    """
+
+    def __init__(self, scene: Scene, geom: ScannerConfig, pose: ScannerPose | None = None):
+        self.scene = scene
+        self.geom = geom
+        self.pose = pose or scene.scanner
+        self.parts: list[Part] = scene_parts(scene)
+        self._raycaster = o3d.t.geometry.RaycastingScene()
+        for part in self.parts:
+            self._raycaster.add_triangles(
+                o3d.core.Tensor(part.vertices.astype(np.float32)),
+                o3d.core.Tensor(part.triangles.astype(np.uint32)))
+        self.labels = np.array([p.label for p in self.parts] + [NO_HIT])
+        self.instances = np.array([p.instance for p in self.parts] + [NO_HIT])
+
+    @classmethod
+    def from_scene_file(cls, path: str | Path, config: Config) -> Simulator:
+        """A simulator for the scene file at ``path``."""
+        return cls(load_scene(path), config.scanner)
+
+    def with_pose(self, pose: ScannerPose) -> Simulator:
+        """The same scene seen from another pose (the meshes are shared, not rebuilt)."""
+        other = object.__new__(Simulator)
+        other.__dict__.update(self.__dict__)
+        other.pose = pose
+        return other
+
+    # -- casting ----------------------------------------------------------------------------
+
+    def cast(self, origins: np.ndarray, directions: np.ndarray) -> tuple[np.ndarray,
+                                                                        np.ndarray]:
+        """Cast sensor-frame rays; return the exact range (inf: no hit) and the part index.
+
+        Args:
+            origins: ``(..., 3)`` ray origins, sensor frame.
+            directions: ``(..., 3)`` unit directions, sensor frame.
+
+        Returns:
+            ``(ranges, part)``: float64 metres and int64 indices into ``self.parts``
+            (``len(self.parts)`` where nothing was hit), each of the rays' shape.
+        """
+        rot, trans = pose_matrix(self.pose)
+        shape = origins.shape[:-1]
+        rays = np.empty((*shape, 6), dtype=np.float32)
+        rays[..., :3] = origins @ rot.T + trans
+        rays[..., 3:] = directions @ rot.T
+        hit = self._raycaster.cast_rays(o3d.core.Tensor(rays.reshape(-1, 6)))
+        t = hit["t_hit"].numpy().astype(np.float64).reshape(shape)
+        ids = hit["geometry_ids"].numpy().astype(np.int64).reshape(shape)
+        ids[ids >= len(self.parts)] = len(self.parts)
+        return t, ids
+
+    def line_ranges(self, phi_deg: np.ndarray) -> np.ndarray:
+        """Exact ranges of one line whose beams have the servo angles ``phi_deg`` (B,).
+
+        This is the range source of the emulated laser: no noise (the emulator adds its own),
+        ``inf`` where nothing is hit.
+        """
+        origins, directions = beam_rays(np.asarray(phi_deg, dtype=np.float64)[None, :],
+                                        self.geom)
+        t, _ = self.cast(origins[0], directions[0])
+        return t
+
+    # -- the sweep --------------------------------------------------------------------------
+
+    def line_count(self) -> int:
+        """Lines in one sweep at the configured speed."""
+        return max(2, int(round(self.geom.sweep_time_s * 1000.0 / self.geom.line_period_ms)))
+
+    def servo_reads(self) -> tuple[np.ndarray, np.ndarray]:
+        """Timed servo position reads over the sweep: one a line, whole position units."""
+        g = self.geom
+        n = self.line_count()
+        t = np.arange(n + 1) * g.line_period_ms
+        exact = self.true_phi(t)
+        position = np.round(exact / g.servo_deg_per_unit) + g.servo_start_position
+        return t, position
+
+    def true_phi(self, t_ms: np.ndarray) -> np.ndarray:
+        """The servo's true angle at time ``t_ms`` (constant speed over the sweep)."""
+        g = self.geom
+        return np.clip(np.asarray(t_ms) / (g.sweep_time_s * 1000.0), 0.0, 1.0) * g.sweep_deg
+
+    def lines(self, seed: int = 0, block: int = 20, noise: bool = True) -> Iterator[ScanLines]:
+        """The sweep as a stream of blocks of lines, in sweep order.
+
+        Args:
+            seed: seed of the range noise and the drop-outs.
+            block: lines a block.
+            noise: False for the exact ranges (ground truth), no drop-outs.
+        """
+        g = self.geom
+        rng = np.random.default_rng(seed)
+        read_t, read_pos = self.servo_reads()
+        n = self.line_count()
+        for start in range(0, n, block):
+            stamps = np.arange(start, min(n, start + block)) * g.line_period_ms
+            beam_t = beam_times_ms(stamps, g)
+            true = self.true_phi(beam_t)
+            origins, directions = beam_rays(true, g)
+            r, part = self.cast(origins, directions)
+            if noise:
+                r = self._noisy(r, rng)
+            r[r >= g.max_range_m] = np.nan
+            r[~np.isfinite(r)] = np.nan
+            phi = _interp(beam_t, read_t, read_pos, g)
+            yield ScanLines(stamp_ms=stamps, ranges_m=r.astype(np.float32), phi_deg=phi,
+                            labels=self.labels[part])
+
+    def _noisy(self, r: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        g = self.geom
+        far = r > g.far_range_m
+        sigma = np.where(far, g.noise_sigma_far_m, g.noise_sigma_m)
+        cap = np.where(far, g.noise_max_far_m, g.noise_max_m)
+        e = np.clip(rng.standard_normal(r.shape) * sigma, -cap, cap)
+        out = r + e
+        out[rng.random(r.shape) < g.dropout] = np.nan
+        return out
+
+    def scan_lines(self, seed: int = 0, noise: bool = True) -> ScanLines:
+        """The whole sweep's lines."""
+        return concat(list(self.lines(seed=seed, noise=noise)))
+
+    def scan(self, seed: int = 0, noise: bool = True) -> Cloud:
+        """One whole sweep, assembled into the sensor-frame cloud with a label per point."""
+        return assemble(self.scan_lines(seed=seed, noise=noise), self.geom)

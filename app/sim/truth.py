@@ -1,0 +1,199 @@
+"""A scene's ground truth in the user frame, for ``guidedog evaluate`` to score against.
+
+The user frame of a simulated scan is known exactly: the scene's floor is level at z = 0, so
+the origin is the floor point below the scanner and x is the scanner's yaw. The true floor map
+is what an ideal scanner of the same pattern sees (no noise, no drop-outs): a cell is walkable
+when a beam hit the floor there and nothing stands in it, an obstacle when a beam hit something
+between the obstacle height and ``z_max`` in it, a hazard when it lies in a hazard's region, and
+unknown when no beam reached its floor (occluded, the blind cone, between far scan rings).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from app.analysis.geometry2d import nearest_in_polygon, nearest_on_segment, placed
+from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
+from app.config import AnalysisConfig
+from app.sim.meshes import surface_height, wall_frame
+from app.sim.scene import FloorFeature
+from app.sim.simulator import Simulator, pose_matrix
+
+LOW_OBSTACLE_MAX_M = 0.35        # an object up to this high is also a low-obstacle hazard
+FLOOR_LABELS = ("floor",)
+SURFACE_LABELS = ("floor", "stairs", "step", "ramp", "drop_off", "ceiling")
+
+
+class TruthFrame:
+    """World to user frame for a scanner pose."""
+
+    def __init__(self, position: tuple[float, float], yaw_deg: float):
+        self.position = np.asarray(position, dtype=np.float64)
+        c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+        self.rot = np.array([[c, s], [-s, c]])      # world xy -> user xy
+        self.yaw = yaw_deg
+
+    def xy(self, pts: np.ndarray | tuple[float, float]) -> np.ndarray:
+        p = np.asarray(pts, dtype=np.float64)
+        return (p - self.position) @ self.rot.T
+
+    def yaw_user(self, yaw_deg: float) -> float:
+        return ((yaw_deg - self.yaw + 180.0) % 360.0) - 180.0
+
+
+def _rect(region: tuple[float, float, float, float]) -> np.ndarray:
+    x0, y0, x1, y1 = region
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+
+
+def _r(v: float) -> float:
+    return round(float(v), 3) + 0.0
+
+
+def _hazard_of(f: FloorFeature, frame: TruthFrame) -> dict[str, Any] | None:
+    if f.type == "cable":
+        a, b = np.array(f.from_), np.array(f.to)  # type: ignore[arg-type]
+        n = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a) * 0.05
+        poly = np.array([a + n, b + n, b - n, a - n])
+        kind, height = "low_obstacle", f.diameter
+    elif f.type == "stairs_up":
+        s = np.array(f.start)  # type: ignore[arg-type]
+        u = np.array([math.cos(math.radians(f.direction)), math.sin(math.radians(f.direction))])
+        v = np.array([-u[1], u[0]]) * f.width / 2
+        end = s + u * f.steps * f.run
+        poly = np.array([s - v, end - v, end + v, s + v])
+        kind, height = "stairs_up", f.steps * f.rise
+    else:
+        poly = _rect(f.region)  # type: ignore[arg-type]
+        if f.type == "stairs_down":
+            kind, height = "stairs_down", -f.steps * f.rise
+        elif f.type == "step":
+            kind, height = ("step_up" if f.height > 0 else "step_down"), f.height
+        elif f.type == "drop_off":
+            kind, height = "drop_off", -f.depth
+        else:  # ramp: down when the user comes from its high (upstream) side
+            near_world = frame.position + nearest_in_polygon(poly - frame.position)
+            h = float(surface_height(f, near_world[0], near_world[1]))
+            kind = "ramp_down" if h > -f.drop / 2 else "ramp_up"
+            height = -f.drop if kind == "ramp_down" else f.drop
+    user_poly = frame.xy(poly)
+    near = nearest_in_polygon(user_poly)
+    out = {"type": kind, "position": [_r(near[0]), _r(near[1])],
+           "region": [[_r(x), _r(y)] for x, y in user_poly], "height": _r(height),
+           **placed(near), "feature": f.type}
+    if f.type in ("stairs_down", "stairs_up"):
+        out["steps"] = f.steps
+        out["rise"] = f.rise
+    return out
+
+
+def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
+    """The scene's true walls, doors, windows, hazards, objects, floor and floor map.
+
+    Args:
+        sim: the simulator (its scene and the scanner's pose).
+        cfg: the analysis settings (map cell size and heights, as the analysis uses them).
+
+    Returns:
+        A mapping in the scene model's shapes (user frame), plus ``grid_cells`` (the true map as
+        a uint8 array on :meth:`GridSpec.around_user`).
+    """
+    scene, pose = sim.scene, sim.pose
+    frame = TruthFrame(pose.position, pose.yaw)
+    walls, doors, windows = [], [], []
+    if scene.room is not None:
+        for w in range(len(scene.room.outline)):
+            a, u, _, length = wall_frame(scene, w)
+            ua, ub = frame.xy(a), frame.xy(a + u * length)
+            walls.append({"id": f"wall-{w + 1}", "start": [_r(v) for v in ua],
+                          "end": [_r(v) for v in ub], "length": _r(length),
+                          **placed(nearest_on_segment(ua, ub))})
+            for o in (o for o in scene.openings if o.wall == w):
+                c = frame.xy(a + u * o.at)
+                item = {"wall": f"wall-{w + 1}", "center": [_r(c[0]), _r(c[1])],
+                        "width": o.width, **placed(c)}
+                if o.type == "door":
+                    doors.append({**item, "id": f"door-{len(doors) + 1}", "state": o.state})
+                else:
+                    windows.append({**item, "id": f"window-{len(windows) + 1}",
+                                    "sill_height": o.sill})
+    hazards = []
+    for f in scene.floor:
+        h = _hazard_of(f, frame)
+        if h is not None:
+            hazards.append({**h, "id": f"hazard-{len(hazards) + 1}"})
+    objects = []
+    for k, o in enumerate(scene.objects):
+        c = frame.xy(o.position)
+        objects.append({"id": f"object-{k + 1}", "class": o.cls, "center": [_r(c[0]), _r(c[1])],
+                        "size": list(o.size), "yaw": _r(frame.yaw_user(o.yaw)), **placed(c)})
+        if o.size[2] <= LOW_OBSTACLE_MAX_M:
+            half = np.array(o.size[:2]) / 2
+            corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * half
+            cy, sy = math.cos(math.radians(o.yaw)), math.sin(math.radians(o.yaw))
+            world = corners @ np.array([[cy, sy], [-sy, cy]]) + o.position
+            poly = frame.xy(world)
+            near = nearest_in_polygon(poly)
+            hazards.append({"id": f"hazard-{len(hazards) + 1}", "type": "low_obstacle",
+                            "position": [_r(near[0]), _r(near[1])],
+                            "region": [[_r(x), _r(y)] for x, y in poly],
+                            "height": _r(o.size[2]), **placed(near), "feature": o.cls})
+    rot, _ = pose_matrix(pose)
+    normal_sensor = rot.T @ np.array([0.0, 0.0, 1.0])
+    return {"walls": walls, "doors": doors, "windows": windows, "hazards": hazards,
+            "objects": objects, "sensor_height": pose.height,
+            "floor_normal_sensor": [round(float(v), 6) for v in normal_sensor],
+            "ceiling_height": scene.room.height if scene.room and scene.room.ceiling else None,
+            "grid_cells": true_map(sim, cfg, hazards)}
+
+
+def true_map(sim: Simulator, cfg: AnalysisConfig, hazards: list[dict[str, Any]]) -> np.ndarray:
+    """The floor map an ideal scan of this pattern would give (see the module's docstring)."""
+    cloud = sim.scan(noise=False)
+    rot, trans = pose_matrix(sim.pose)
+    world = cloud.points @ rot.T + trans
+    frame = TruthFrame(sim.pose.position, sim.pose.yaw)
+    xy = frame.xy(world[:, :2])
+    z = world[:, 2]
+    spec = GridSpec.around_user(cfg)
+    flat, inside = spec.cells(xy)
+    size = spec.shape[0] * spec.shape[1]
+    labels = cloud.labels
+
+    def count(mask: np.ndarray) -> np.ndarray:
+        sel = mask & inside
+        return np.bincount(flat[sel], minlength=size).reshape(spec.shape)
+
+    on_floor = np.isin(labels, FLOOR_LABELS) & (np.abs(z) < 0.01)
+    solid = ~np.isin(labels, SURFACE_LABELS) & (z > cfg.obstacle_min_height_m) \
+        & (z <= cfg.z_max_m)
+    cells = np.full(spec.shape, UNKNOWN, dtype=np.uint8)
+    cells[count(on_floor) > 0] = WALKABLE
+    cells[count(solid) > 0] = OBSTACLE
+    gx, gy = spec.centers()
+    centres = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    for h in hazards:
+        poly = np.array(h["region"])
+        if len(poly) < 3:
+            continue
+        inside_poly = _points_in_polygon(centres, poly).reshape(spec.shape)
+        cells[inside_poly] = HAZARD
+    return cells
+
+
+def _points_in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Vectorised even-odd test of ``(N, 2)`` points against one polygon."""
+    x, y = pts[:, 0], pts[:, 1]
+    inside = np.zeros(len(pts), dtype=bool)
+    for i in range(len(poly)):
+        x0, y0 = poly[i]
+        x1, y1 = poly[(i + 1) % len(poly)]
+        if y0 == y1:
+            continue
+        crosses = (y0 > y) != (y1 > y)
+        xint = (x1 - x0) * (y - y0) / (y1 - y0) + x0
+        inside ^= crosses & (x < xint)
+    return inside
