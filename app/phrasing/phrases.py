@@ -1,0 +1,360 @@
+"""Turn scene-model items into short spoken phrases, from a message catalogue.
+
+Pure logic: no speech backend, no UI, no hardware. Every word comes from
+``app/messages/<language>.yaml``; this module only rounds numbers, picks plural forms and
+orders the parts: the hazard or thing first, then the distance, then the direction
+("Step down, 1 metre, 12 o'clock").
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+from app.errors import ConfigError
+
+MESSAGES_DIR = Path(__file__).resolve().parent.parent / "messages"
+LANGUAGES = ("en", "es", "nb")
+HAZARD_TYPES = ("step_up", "step_down", "stairs_up", "stairs_down", "drop_off", "ramp_up",
+                "ramp_down", "low_obstacle", "overhang")
+OBJECT_CLASSES = ("chair", "table", "desk", "sofa", "cupboard", "shelf", "bin", "lamp",
+                  "person", "pole", "bench", "box", "unknown")
+DOOR_STATES = ("open", "closed", "unknown")
+SUMMARY_KINDS = ("hazards", "walls", "doors", "windows", "objects")
+
+Direction = Literal["clock", "sides", "degrees"]
+Units = Literal["metres", "steps"]
+
+
+def load_catalogue(language: str, messages_dir: Path = MESSAGES_DIR) -> dict[str, Any]:
+    """Read the message catalogue of one language.
+
+    Args:
+        language: ``en``, ``es`` or ``nb``.
+        messages_dir: the folder holding ``<language>.yaml``.
+
+    Returns:
+        The catalogue as a nested mapping.
+
+    Raises:
+        ConfigError: the language is unknown or its catalogue is missing or not a mapping.
+    """
+    if language not in LANGUAGES:
+        raise ConfigError(f"speech.language = {language!r}: expected one of "
+                          + ", ".join(LANGUAGES))
+    path = messages_dir / f"{language}.yaml"
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"{path}: cannot read the message catalogue ({exc})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of message keys")
+    return data
+
+
+def clock_hour(bearing_deg: float) -> int:
+    """The clock-face hour of a bearing: 0 is 12 o'clock, -90 (right) 3, +90 (left) 9.
+
+    Args:
+        bearing_deg: degrees from ahead, positive to the left.
+
+    Returns:
+        1 to 12.
+    """
+    hour = _round(-bearing_deg / 30.0) % 12
+    return 12 if hour == 0 else hour
+
+
+def _bearing_of(point: Sequence[float]) -> float:
+    return math.degrees(math.atan2(point[1], point[0]))
+
+
+class Phraser:
+    """Phrases for hazards, objects, walls, doors, windows, summaries and errors.
+
+    Items are plain dicts as in the scene model (``scene-model.md``). When an item has no
+    ``distance`` or ``bearing_deg``, they are worked out from its ``position`` (hazards) or
+    ``center`` (everything else), taking the user at the origin facing +x.
+    """
+
+    def __init__(self, language: str = "en", direction: Direction = "clock",
+                 units: Units = "metres", step_length_m: float = 0.7,
+                 messages_dir: Path = MESSAGES_DIR) -> None:
+        """Load the catalogue and keep the settings.
+
+        Args:
+            language: ``en``, ``es`` or ``nb``.
+            direction: ``clock``, ``sides`` or ``degrees``.
+            units: ``metres`` or ``steps``.
+            step_length_m: the length of one step, for ``units="steps"``.
+            messages_dir: the folder of catalogues.
+
+        Raises:
+            ConfigError: a setting is not one of the allowed values.
+        """
+        if direction not in ("clock", "sides", "degrees"):
+            raise ConfigError(f"speech.direction = {direction!r}: expected clock, sides or "
+                              "degrees")
+        if units not in ("metres", "steps"):
+            raise ConfigError(f"speech.units = {units!r}: expected metres or steps")
+        if not step_length_m > 0:
+            raise ConfigError(f"speech.step_length_m = {step_length_m!r}: expected a value > 0")
+        self.language = language
+        self.direction_style = direction
+        self.units = units
+        self.step_length_m = step_length_m
+        self._cat = load_catalogue(language, messages_dir)
+
+    @classmethod
+    def from_config(cls, speech: Any) -> Phraser:
+        """A Phraser with the settings of a :class:`app.config.SpeechConfig`."""
+        return cls(speech.language, speech.direction, speech.units, speech.step_length_m)
+
+    # -- catalogue access --------------------------------------------------------------
+
+    def message(self, key: str, n: float | None = None, **values: Any) -> str:
+        """One catalogue entry, filled in.
+
+        Args:
+            key: a dotted key, e.g. ``"error.no_floor"``.
+            n: the number that picks the plural form (and fills ``{n}``), if the entry has one.
+            **values: the other placeholders.
+
+        Returns:
+            The text.
+
+        Raises:
+            KeyError: the catalogue has no such entry (a bug: the catalogues are tested).
+        """
+        node: Any = self._cat
+        for part in key.split("."):
+            if not isinstance(node, Mapping) or part not in node:
+                raise KeyError(f"{self.language}: no message {key!r}")
+            node = node[part]
+        if isinstance(node, Mapping):
+            node = node["one" if n == 1 else "other"]
+        if n is not None:
+            values["n"] = _number(n)
+        return str(node).format(**values)
+
+    def _join(self, parts: Sequence[str]) -> str:
+        return self._cat["separator"].join(p for p in parts if p)
+
+    # -- numbers -----------------------------------------------------------------------
+
+    def distance(self, metres: float, units: Units | None = None) -> str:
+        """A distance rounded for speech, units spelled out.
+
+        Under 1 m in tens of centimetres ("40 centimetres"); up to 10 m in half metres
+        ("2 and a half metres"); then whole metres. With ``units="steps"``, whole steps.
+
+        Args:
+            metres: the distance.
+            units: ``metres`` or ``steps``; default the Phraser's setting.
+
+        Returns:
+            The phrase.
+        """
+        metres = max(0.0, float(metres))
+        if (units or self.units) == "steps":
+            steps = max(1, _round(metres / self.step_length_m))
+            return self.message("steps", steps)
+        if metres < 0.95:
+            cm = max(10, _round(metres * 10) * 10)
+            return self.message("centimetres", cm)
+        if metres < 9.75:
+            halves = _round(metres * 2)
+            whole, half = divmod(halves, 2)
+            if half:
+                return self.message("metres_and_a_half", whole)
+            return self.message("metres", whole)
+        return self.message("metres", _round(metres))
+
+    def direction(self, bearing_deg: float) -> str:
+        """A bearing as a clock hour, a side or degrees (``direction`` setting).
+
+        Args:
+            bearing_deg: degrees from ahead, positive to the left.
+
+        Returns:
+            The phrase, e.g. "3 o'clock" for -90.
+        """
+        b = (float(bearing_deg) + 180.0) % 360.0 - 180.0
+        if self.direction_style == "clock":
+            return self.message("clock", clock_hour(b))
+        if self.direction_style == "sides":
+            if abs(b) <= 45:
+                return self.message("ahead")
+            if abs(b) >= 135:
+                return self.message("behind")
+            return self.message("left" if b > 0 else "right")
+        deg = _round(abs(b) / 5) * 5
+        if deg == 0:
+            return self.message("ahead")
+        if deg == 180:
+            return self.message("behind")
+        return self.message("degrees_left" if b > 0 else "degrees_right", deg)
+
+    def position(self, index: int, total: int) -> str:
+        """Where an item is in a list: "3 of 7" (``index`` counts from 1)."""
+        return self.message("list_position", n=index, total=total)
+
+    # -- items -------------------------------------------------------------------------
+
+    def _where(self, item: Mapping[str, Any]) -> list[str]:
+        distance = item.get("distance")
+        bearing = item.get("bearing_deg")
+        point = item.get("position") or item.get("center")
+        if (distance is None or bearing is None) and point is not None:
+            if distance is None:
+                distance = math.hypot(point[0], point[1])
+            if bearing is None:
+                bearing = _bearing_of(point)
+        parts = []
+        if distance is not None:
+            parts.append(self.distance(distance))
+        if bearing is not None:
+            parts.append(self.direction(bearing))
+        return parts
+
+    def _finish(self, parts: list[str], index: int | None, total: int | None) -> str:
+        if index is not None and total is not None:
+            parts.append(self.position(index, total))
+        return self._join(parts)
+
+    def hazard(self, item: Mapping[str, Any], index: int | None = None,
+               total: int | None = None) -> str:
+        """A hazard, hazard word first: "Stairs down, 2 metres, 12 o'clock, 5 steps".
+
+        Args:
+            item: a scene-model hazard (``type``, ``distance``/``position``, ``bearing_deg``,
+                optionally ``steps`` for stairs).
+            index: position in a list, from 1, with ``total``.
+            total: the list's length.
+
+        Returns:
+            The phrase.
+        """
+        kind = item.get("type", "")
+        word = self.message(f"hazard.{kind}") if kind in HAZARD_TYPES else self.message(
+            "hazard.low_obstacle")
+        parts = [word, *self._where(item)]
+        steps = item.get("steps")
+        if kind.startswith("stairs") and isinstance(steps, int) and steps > 0:
+            parts.append(self.message("stair_count", steps))
+        return self._finish(parts, index, total)
+
+    def object(self, item: Mapping[str, Any], index: int | None = None,
+               total: int | None = None) -> str:
+        """An object: "Chair, 1 and a half metres, 2 o'clock"."""
+        cls = item.get("class", "unknown")
+        word = self.message(f"object.{cls if cls in OBJECT_CLASSES else 'unknown'}")
+        return self._finish([word, *self._where(item)], index, total)
+
+    def wall(self, item: Mapping[str, Any], index: int | None = None,
+             total: int | None = None) -> str:
+        """A wall: "Wall, 2 metres, 3 o'clock"."""
+        return self._finish([self.message("wall"), *self._where(item)], index, total)
+
+    def door(self, item: Mapping[str, Any], index: int | None = None,
+             total: int | None = None) -> str:
+        """A door with its state: "Open door, 4 metres, 10 o'clock"."""
+        state = item.get("state", "unknown")
+        word = self.message(f"door.{state if state in DOOR_STATES else 'unknown'}")
+        return self._finish([word, *self._where(item)], index, total)
+
+    def window(self, item: Mapping[str, Any], index: int | None = None,
+               total: int | None = None) -> str:
+        """A window: "Window, 3 metres, 9 o'clock"."""
+        return self._finish([self.message("window"), *self._where(item)], index, total)
+
+    def kind_of(self, item: Mapping[str, Any]) -> str:
+        """Which kind of thing an item is: hazard, object, wall, door or window.
+
+        Uses ``kind`` when given, else the ``type`` / ``class`` / ``state`` keys and the id
+        prefix (``wall-1``, ``door-2``, ...).
+        """
+        kind = item.get("kind")
+        if kind in ("hazard", "object", "wall", "door", "window"):
+            return str(kind)
+        if item.get("type") in HAZARD_TYPES:
+            return "hazard"
+        if "class" in item:
+            return "object"
+        prefix = str(item.get("id", "")).split("-")[0]
+        if prefix in ("hazard", "object", "wall", "door", "window"):
+            return prefix
+        if "sill_height" in item:
+            return "window"
+        if "state" in item:
+            return "door"
+        return "object"
+
+    def item(self, item: Mapping[str, Any], index: int | None = None,
+             total: int | None = None) -> str:
+        """Any item, by its kind (see :meth:`kind_of`)."""
+        return getattr(self, self.kind_of(item))(item, index, total)
+
+    def details(self, item: Mapping[str, Any]) -> str:
+        """The item's phrase and its size: height of a step, width of a door, sill height.
+
+        Args:
+            item: any scene-model item.
+
+        Returns:
+            The longer phrase (for the Enter key).
+        """
+        parts = [self.item(item)]
+        kind = self.kind_of(item)
+        height = item.get("height")
+        if kind == "hazard" and isinstance(height, int | float) and height:
+            key = "depth" if height < 0 else "height"
+            parts.append(self.message(key, distance=self._size(abs(height))))
+        if kind in ("door", "window") and isinstance(item.get("width"), int | float):
+            parts.append(self.message("width", distance=self._size(item["width"])))
+        if kind == "window" and isinstance(item.get("sill_height"), int | float):
+            parts.append(self.message("sill", distance=self._size(item["sill_height"])))
+        return self._join(parts)
+
+    def _size(self, metres: float) -> str:
+        """A size is always in metres or centimetres, never in steps."""
+        return self.distance(metres, units="metres")
+
+    # -- summaries and errors ----------------------------------------------------------
+
+    def scan_summary(self, counts: Mapping[str, int]) -> str:
+        """ "Scan done: 2 hazards, 4 walls, 2 doors, 6 objects" (windows only when any).
+
+        Args:
+            counts: numbers per kind (``hazards``, ``walls``, ``doors``, ``windows``,
+                ``objects``); a scene model's lists may be passed as ``len`` of each.
+
+        Returns:
+            The phrase.
+        """
+        parts = [self.message(f"count.{kind}", int(counts.get(kind, 0)))
+                 for kind in SUMMARY_KINDS if kind != "windows" or counts.get(kind)]
+        return self.message("scan_done", parts=self._join(parts))
+
+    def model_summary(self, model: Mapping[str, Any]) -> str:
+        """:meth:`scan_summary` of a scene model, or "No floor found" when it has none."""
+        if model.get("floor") is None:
+            return self.error("no_floor")
+        return self.scan_summary({k: len(model.get(k) or ()) for k in SUMMARY_KINDS})
+
+    def error(self, code: str) -> str:
+        """An error or empty result, e.g. ``error("no_floor")`` -> "No floor found"."""
+        return self.message(f"error.{code}")
+
+
+def _round(x: float) -> int:
+    """Round half up (Python's ``round`` rounds half to even: 2.5 -> 2)."""
+    return math.floor(x + 0.5)
+
+
+def _number(n: float) -> str:
+    return str(int(n)) if float(n).is_integer() else f"{n:g}"
