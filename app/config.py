@@ -77,6 +77,7 @@ class AnalysisConfig:
     up: Literal["sensor_z", "largest_plane"]
     ransac_method: Literal["local", "open3d"]
     voxel_size_m: float = _rng(0.005, 1)
+    voxel_max_fraction: float = _rng(0.01, 1)
     ransac_distance_m: float = _rng(0.001, 0.5)
     ransac_iterations: int = _rng(10, 100000)
     ransac_sample_points: int = _rng(100, 1000000)

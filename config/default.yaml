@@ -73,6 +73,9 @@ analysis:
   ransac_method: local
   # Voxel edge of the downsampling grid, metres (the paper keeps under 30 % of the points).
   voxel_size_m: 0.04
+  # ... made coarser, when needed, until at most this fraction of the points is kept
+  # (sparse outdoor clouds); 1.0 keeps the voxel size fixed.
+  voxel_max_fraction: 0.3
   # RANSAC: a point within this distance (metres) of a plane is one of its inliers.
   ransac_distance_m: 0.03
   # RANSAC hypotheses per plane (all are evaluated: probability 1.0, deterministic).
@@ -85,7 +88,7 @@ analysis:
   # Stop when the best remaining plane has fewer points than this ...
   min_plane_points: 150
   # ... or holds less than this fraction of the downsampled cloud.
-  min_plane_fraction: 0.01
+  min_plane_fraction: 0.004
   # A plane is horizontal when its normal is within this many degrees of up.
   horizontal_tolerance_deg: 8.0
   # A plane is vertical (a wall) when its normal is within this many degrees of level.

@@ -53,5 +53,6 @@ def point_in_polygon(p: np.ndarray, poly: np.ndarray) -> bool:
 
 def placed(point: np.ndarray) -> dict[str, float]:
     """``distance`` and ``bearing_deg`` of a user-frame floor point, rounded for the model."""
+    b = round(bearing_deg(float(point[0]), float(point[1])), 1) + 0.0
     return {"distance": round(float(np.hypot(point[0], point[1])), 3),
-            "bearing_deg": round(bearing_deg(float(point[0]), float(point[1])), 1) + 0.0}
+            "bearing_deg": 180.0 if b <= -180.0 else b}

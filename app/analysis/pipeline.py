@@ -85,7 +85,7 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         return now
 
     t = time.perf_counter()
-    down, _ = voxel_downsample(points, cfg.voxel_size_m)
+    down, voxel = downsample(points, cfg)
     t = lap("downsample", t)
 
     up0 = up_hint([], cfg, gravity)
@@ -114,7 +114,8 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         for k, p in enumerate(planes):
             plane_of[p.inliers] = k
         analysis.plane_of = plane_of
-        analysis.grid = project(analysis.user_points, cfg)
+        # the map uses every return, not only the centroids: far floor is sparse
+        analysis.grid = project(frame.to_user(points), cfg)
     t = lap("projection", t)
 
     if frame is not None and not fast:
@@ -130,7 +131,29 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     if load_ms is not None:
         timings["load"] = round(load_ms, 3)
     analysis.model = build_model(analysis, source, len(points), ceiling, fast)
+    analysis.model["stats"]["voxel_size_m"] = round(voxel, 4)
     return analysis
+
+
+def downsample(points: np.ndarray, cfg: AnalysisConfig) -> tuple[np.ndarray, float]:
+    """Voxel-grid downsampling to at most ``voxel_max_fraction`` of the points (paper step 1).
+
+    The voxel starts at ``voxel_size_m`` and grows, at most five times, by the square root of
+    the excess (surfaces keep points in proportion to 1 / voxel^2, sparse far points do not:
+    so at least by a tenth) while too many are kept.
+
+    Returns:
+        The centroids and the voxel size used.
+    """
+    size = cfg.voxel_size_m
+    down, _ = voxel_downsample(points, size)
+    for _ in range(5):
+        ratio = len(down) / max(len(points), 1)
+        if ratio <= cfg.voxel_max_fraction:
+            break
+        size *= max(1.1, 1.05 * np.sqrt(ratio / cfg.voxel_max_fraction))
+        down, _ = voxel_downsample(points, size)
+    return down, size
 
 
 def default_detectors() -> tuple[Detector, ...]:

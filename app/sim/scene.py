@@ -264,10 +264,6 @@ def _room(path: str, data: Any) -> Room:
             r.fail(f"{_show(p)}: expected a point [x, y]", f"outline[{i}]")
         pts.append((float(p[0]), float(p[1])))
     outline = tuple(pts)
-    area = _polygon_area(outline)
-    if area <= 0:
-        r.fail("the outline is clockwise or has no area; expected corners counter-clockwise",
-               "outline")
     n = len(outline)
     for i in range(n):
         if math.dist(outline[i], outline[(i + 1) % n]) < 0.05:
@@ -279,6 +275,9 @@ def _room(path: str, data: Any) -> Room:
             if _segments_cross(outline[i], outline[(i + 1) % n], outline[j],
                                outline[(j + 1) % n]):
                 r.fail(f"walls {i} and {j} cross; expected a simple polygon", "outline")
+    if _polygon_area(outline) <= 0:
+        r.fail("the outline is clockwise or has no area; expected corners counter-clockwise",
+               "outline")
     height = r.number("height", 2.7, lo=0.5, hi=50)
     thickness = r.number("wall_thickness", 0.12, lo=0.01, hi=2)
     return Room(outline=outline, height=height, ceiling=r.boolean("ceiling", True),

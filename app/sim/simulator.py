@@ -167,6 +167,18 @@ class Simulator:
         out[rng.random(r.shape) < g.dropout] = np.nan
         return out
 
+    def ideal_hits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every beam of the sweep cast exactly (no noise, no drop-outs): world-frame hit points
+        ``(N, 3)`` and the index of the part each hit, for the ground truth."""
+        g = self.geom
+        stamps = np.arange(self.line_count()) * g.line_period_ms
+        origins, directions = beam_rays(self.true_phi(beam_times_ms(stamps, g)), g)
+        r, part = self.cast(origins, directions)
+        ok = np.isfinite(r) & (r >= g.min_range_m) & (r < g.max_range_m)
+        rot, trans = pose_matrix(self.pose)
+        pts = (origins[ok] + directions[ok] * r[ok, None]) @ rot.T + trans
+        return pts, part[ok]
+
     def scan_lines(self, seed: int = 0, noise: bool = True) -> ScanLines:
         """The whole sweep's lines."""
         return concat(list(self.lines(seed=seed, noise=noise)))

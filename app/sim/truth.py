@@ -103,14 +103,24 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
     """
     scene, pose = sim.scene, sim.pose
     frame = TruthFrame(pose.position, pose.yaw)
+    hits, part = sim.ideal_hits()
+    instance = sim.instances[part]
     walls, doors, windows = [], [], []
     if scene.room is not None:
         for w in range(len(scene.room.outline)):
             a, u, _, length = wall_frame(scene, w)
             ua, ub = frame.xy(a), frame.xy(a + u * length)
-            walls.append({"id": f"wall-{w + 1}", "start": [_r(v) for v in ua],
-                          "end": [_r(v) for v in ub], "length": _r(length),
-                          **placed(nearest_on_segment(ua, ub))})
+            item = {"id": f"wall-{w + 1}", "start": [_r(v) for v in ua],
+                    "end": [_r(v) for v in ub], "length": _r(length),
+                    **placed(nearest_on_segment(ua, ub))}
+            s = (hits[instance == f"wall-{w}", :2] - a) @ u
+            s = s[(s >= 0) & (s <= length)]
+            if len(s):    # the part of the wall the scanner sees, the one walls are scored on
+                lo, hi = float(s.min()), float(s.max())
+                va, vb = frame.xy(a + u * lo), frame.xy(a + u * hi)
+                item["visible"] = {"start": [_r(v) for v in va], "end": [_r(v) for v in vb],
+                                   "length": _r(hi - lo)}
+            walls.append(item)
             for o in (o for o in scene.openings if o.wall == w):
                 c = frame.xy(a + u * o.at)
                 item = {"wall": f"wall-{w + 1}", "center": [_r(c[0]), _r(c[1])],
@@ -147,21 +157,18 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
             "objects": objects, "sensor_height": pose.height,
             "floor_normal_sensor": [round(float(v), 6) for v in normal_sensor],
             "ceiling_height": scene.room.height if scene.room and scene.room.ceiling else None,
-            "grid_cells": true_map(sim, cfg, hazards)}
+            "grid_cells": true_map(sim, cfg, hazards, hits, sim.labels[part])}
 
 
-def true_map(sim: Simulator, cfg: AnalysisConfig, hazards: list[dict[str, Any]]) -> np.ndarray:
+def true_map(sim: Simulator, cfg: AnalysisConfig, hazards: list[dict[str, Any]],
+             world: np.ndarray, labels: np.ndarray) -> np.ndarray:
     """The floor map an ideal scan of this pattern would give (see the module's docstring)."""
-    cloud = sim.scan(noise=False)
-    rot, trans = pose_matrix(sim.pose)
-    world = cloud.points @ rot.T + trans
     frame = TruthFrame(sim.pose.position, sim.pose.yaw)
     xy = frame.xy(world[:, :2])
     z = world[:, 2]
     spec = GridSpec.around_user(cfg)
     flat, inside = spec.cells(xy)
     size = spec.shape[0] * spec.shape[1]
-    labels = cloud.labels
 
     def count(mask: np.ndarray) -> np.ndarray:
         sel = mask & inside

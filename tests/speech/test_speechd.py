@@ -29,7 +29,10 @@ class FakeServer:
 
     def send(self, text: str) -> None:
         assert self.conn is not None
-        self.conn.sendall(text.encode())
+        try:
+            self.conn.sendall(text.encode())
+        except OSError:       # the client has closed: nothing more to tell it
+            pass
 
     def end(self, code: str = "702", word: str = "END") -> None:
         msg_id, self._speaking = self._speaking, None

@@ -1,0 +1,138 @@
+"""``guidedog bench``: the analysis benchmark (and the speech figures).
+
+Clouds of about 100,000, 330,000, 1,000,000 and 3,000,000 points are simulated from a bundled
+scene at denser sweeps (more lines a sweep), each analysed several times; the per-step medians,
+points per second and peak memory are printed and written as JSON. Benchmarks report figures;
+the tests never time anything.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import platform
+import resource
+import statistics
+import sys
+import time
+import tracemalloc
+from typing import Any
+
+from app import __version__
+from app.config import Config
+
+DEFAULT_SIZES = (100_000, 330_000, 1_000_000, 3_000_000)
+LINE_POINTS = 1050          # returns a line, about, in a closed room
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "bench", parents=[common], help="benchmark the analysis at several cloud sizes",
+        description="Simulate clouds of several sizes from a bundled scene (denser sweeps for "
+                    "more points), analyse each several times, and report per-step medians, "
+                    "points per second and peak memory; also the speech latencies. Writes the "
+                    "figures as JSON.",
+        epilog="example: guidedog bench --points 330000 --runs 9 --out bench.json")
+    p.add_argument("--points", type=int, nargs="+", metavar="N", default=list(DEFAULT_SIZES),
+                   help="cloud sizes (default: 100000 330000 1000000 3000000)")
+    p.add_argument("--runs", type=int, default=5, metavar="K",
+                   help="analyses per size (default 5; 3 above 2 million points)")
+    p.add_argument("--scene", default="scenes/seminar_room.yaml", help="the scene to scan")
+    p.add_argument("--out", default="bench.json", metavar="FILE.json",
+                   help="where to write the figures (default bench.json)")
+    p.add_argument("--no-speech", action="store_true", help="skip the speech figures")
+    p.set_defaults(func=run)
+
+
+def _cloud(config: Config, scene: str, points: int):
+    from app.sim.simulator import Simulator
+    from app.sources import resolve_path
+
+    sim = Simulator.from_scene_file(resolve_path(scene), config)
+    lines = max(2, round(points / LINE_POINTS))
+    sweep_s = lines * config.scanner.line_period_ms / 1000.0
+    geom = dataclasses.replace(config.scanner, sweep_time_s=sweep_s)
+    sim = Simulator(sim.scene, geom)
+    return sim.scan(seed=config.analysis.seed).points
+
+
+def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, Any]:
+    """Analyse one simulated cloud ``runs`` times; medians of every step."""
+    from app.analysis.pipeline import analyze
+
+    cloud = _cloud(config, scene, points)
+    analyze(cloud, config.analysis, source={"kind": "scene", "name": scene})   # warm-up
+    per_step: dict[str, list[float]] = {}
+    peaks = []
+    for _ in range(runs):
+        tracemalloc.start()
+        t0 = time.perf_counter()
+        model = analyze(cloud, config.analysis, source={"kind": "scene", "name": scene}).model
+        wall_ms = (time.perf_counter() - t0) * 1000.0
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+        for k, v in model["timings_ms"].items():
+            if not k.startswith("plane_"):
+                per_step.setdefault(k, []).append(v)
+        per_step.setdefault("wall_clock", []).append(wall_ms)
+    medians = {k: round(statistics.median(v), 2) for k, v in per_step.items()}
+    total = medians["total"]
+    return {"points": int(len(cloud)), "downsampled": model["stats"]["downsampled_points"],
+            "planes": model["stats"]["planes"], "runs": runs, "median_ms": medians,
+            "points_per_second": round(len(cloud) / (total / 1000.0)),
+            "peak_traced_mb": round(max(peaks) / 2**20, 1)}
+
+
+def run(config: Config, args: argparse.Namespace) -> int:
+    from app.errors import InputError
+
+    if args.runs < 1 or any(n < 1000 or n > 20_000_000 for n in args.points):
+        raise InputError("bench: expected --runs of at least 1 and --points from 1000 to "
+                         "20000000")
+    results = []
+    for n in args.points:
+        runs = args.runs if n <= 2_000_000 else min(args.runs, 3)
+        print(f"Benchmarking about {n:,} points, {runs} runs ...", file=sys.stderr)
+        results.append(bench_size(config, args.scene, n, runs))
+    speech = None
+    if not args.no_speech:
+        try:
+            from app.speech.bench import speech_figures
+        except ModuleNotFoundError:
+            speech = None
+        else:
+            speech = speech_figures(config)
+    import open3d as o3d
+
+    report = {"version": __version__, "scene": args.scene, "python": platform.python_version(),
+              "machine": platform.machine(), "cpus": _cpus(),
+              "open3d_threads": o3d.utility.get_max_threads(),
+              "process_peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+                                           / 1024, 1),
+              "analysis": results, "speech": speech}
+    for r in results:
+        m = r["median_ms"]
+        steps = ", ".join(f"{k} {v:.1f}" for k, v in m.items()
+                          if k not in ("total", "wall_clock"))
+        print(f"{r['points']:,} points ({r['downsampled']:,} after downsampling, "
+              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds; {steps}; "
+              f"{r['points_per_second']:,} points a second; peak traced memory "
+              f"{r['peak_traced_mb']} megabytes")
+    if speech:
+        print("Speech: " + ", ".join(f"{k} {v}" for k, v in speech.items()
+                                     if isinstance(v, int | float | str)))
+    print(f"Process peak memory: {report['process_peak_rss_mb']} megabytes")
+    try:
+        with open(args.out, "w", encoding="utf-8") as fh:
+            json.dump(report, fh, indent=2)
+    except OSError as exc:
+        raise InputError(f"--out {args.out}: cannot write it ({exc.strerror})") from None
+    print(f"Figures written to {args.out}")
+    return 0
+
+
+def _cpus() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()

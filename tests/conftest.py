@@ -1,0 +1,56 @@
+"""Shared fixtures: the default configuration and cached scans and analyses of scenes."""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+import pytest
+
+from app.config import ROOT, Config, load_config
+
+SCENES = sorted((ROOT / "scenes").glob("*.yaml"))
+REAL = ROOT.parent / "shared" / "data" / "real"
+SCHEMA = ROOT.parent / "shared" / "contracts" / "scene-model.schema.json"
+
+
+@pytest.fixture(scope="session")
+def config() -> Config:
+    return load_config()
+
+
+@functools.cache
+def simulator(scene: str):
+    from app.sim.simulator import Simulator
+
+    return Simulator.from_scene_file(scene, load_config())
+
+
+@functools.cache
+def scan(scene: str, seed: int = 0):
+    return simulator(scene).scan(seed=seed)
+
+
+@functools.cache
+def analysis(scene: str):
+    from app.analysis.pipeline import analyze
+
+    cfg = load_config()
+    return analyze(scan(scene).points, cfg.analysis, source={"kind": "scene", "name": scene})
+
+
+@functools.cache
+def truth(scene: str):
+    from app.sim.truth import ground_truth
+
+    return ground_truth(simulator(scene), load_config().analysis)
+
+
+def scene_path(name: str) -> str:
+    return str(ROOT / "scenes" / f"{name}.yaml")
+
+
+def write(tmp_path: Path, name: str, text: str) -> Path:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
