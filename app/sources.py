@@ -7,6 +7,7 @@ recorded scans enter the analysis at the same place.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,13 +57,18 @@ def default_source(config: Config) -> str:
     return str(resolve_path(config.sources.default_scene))
 
 
-def acquire(source: str, config: Config, seed: int | None = None) -> Scan:
+def acquire(source: str, config: Config, seed: int | None = None,
+            progress: Callable[[float], None] | None = None) -> Scan:
     """Take one scan from ``source``.
 
     Args:
         source: a scene file, a cloud file or ``scanner``.
         config: the configuration (scanner geometry, ports).
         seed: the simulated noise's seed (default: ``analysis.seed``).
+        progress: called with 0.25, 0.5 and 0.75 during a live sweep.
+
+    Raises:
+        InputError: a bad source or file; DeviceError: the scanner did not answer.
     """
     kind = source_kind(source)
     t0 = time.perf_counter()
@@ -79,8 +85,12 @@ def acquire(source: str, config: Config, seed: int | None = None) -> Scan:
         points = read_cloud(path)
         return Scan(points, None, {"kind": "file", "name": path.name},
                     (time.perf_counter() - t0) * 1000.0)
-    from app.hardware.scanner import live_scan  # the hardware path, imported only when used
+    from app.hardware.sweep import sweep_once  # the hardware path, imported only when used
+    from app.scan.lines import assemble
 
-    points = live_scan(config)
-    return Scan(points, None, {"kind": "scanner", "name": config.sources.laser_port},
+    if not config.sources.laser_port or not config.sources.servo_port:
+        raise InputError("scanner: no ports configured; expected sources.laser_port and "
+                         "sources.servo_port in the configuration (see guidedog devices)")
+    cloud = assemble(sweep_once(config, progress=progress), config.scanner)
+    return Scan(cloud.points, None, {"kind": "scanner", "name": config.sources.laser_port},
                 (time.perf_counter() - t0) * 1000.0)

@@ -103,11 +103,13 @@ class Simulator:
     def line_ranges(self, phi_deg: np.ndarray) -> np.ndarray:
         """Exact ranges of one line whose beams have the servo angles ``phi_deg`` (B,).
 
-        This is the range source of the emulated laser: no noise (the emulator adds its own),
+        This is the range source of the emulated laser: ``phi_deg`` are calibrated angles (the
+        sensor frame's azimuth of the scan plane), no noise (the emulator adds its own),
         ``inf`` where nothing is hit.
         """
-        origins, directions = beam_rays(np.asarray(phi_deg, dtype=np.float64)[None, :],
-                                        self.geom)
+        g = self.geom
+        raw = (np.asarray(phi_deg, dtype=np.float64) - g.servo_zero_deg) * g.phi_sign
+        origins, directions = beam_rays(raw[None, :], g)
         t, _ = self.cast(origins[0], directions[0])
         return t
 

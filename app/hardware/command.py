@@ -1,0 +1,189 @@
+"""``guidedog emulate``, ``guidedog scan`` and ``guidedog devices``."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib
+import sys
+import threading
+from typing import Any
+
+from app.config import Config
+from app.errors import DeviceError, InputError
+from app.hardware.emulate.faults import FAULTS, parse_faults
+
+USB_IDS = {
+    "15d1:0000": "Hokuyo URG-series laser (UTM-30LX)",
+    "0403:6001": "FTDI USB-serial (USB2Dynamixel, U2D2)",
+    "0403:6014": "FTDI USB-serial (U2D2)",
+}
+
+
+def _err(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
+    """Add ``emulate``, ``scan`` and ``devices``."""
+    p = subparsers.add_parser(
+        "emulate", parents=[common], help="emulate the laser and the servo on pseudo-terminals",
+        description="Start an emulated UTM-30LX and EX-106+ on two pseudo-terminals, print "
+                    "their paths (laser, then servo, one per line) and serve until interrupted.")
+    p.add_argument("--scene", metavar="S", help="scene file the laser sees (default: a box room)")
+    p.add_argument("--faults", metavar="LIST", default="",
+                   help="comma-separated faults to inject mid-sweep: " + ", ".join(FAULTS))
+    p.add_argument("--fault-after", metavar="SECONDS", type=float, default=2.0,
+                   help="emulated seconds after the laser starts streaming when faults strike")
+    p.add_argument("--time-scale", metavar="X", type=float, default=1.0,
+                   help="emulated time runs X times faster (scan period 25/X ms)")
+    p.set_defaults(func=run_emulate)
+
+    p = subparsers.add_parser(
+        "scan", parents=[common], help="sweep the real scanner once and write the cloud",
+        description="Turn the servo 180 degrees while the laser streams, assemble the "
+                    "sensor-frame cloud and write it (.npy or .xyz). A device that does not "
+                    "answer: exit status 3 and no file.")
+    p.add_argument("--laser", metavar="PORT", help="laser port (default: sources.laser_port)")
+    p.add_argument("--servo", metavar="PORT", help="servo port (default: sources.servo_port)")
+    p.add_argument("--out", metavar="CLOUD", required=True, help="cloud file to write")
+    p.set_defaults(func=run_scan)
+
+    p = subparsers.add_parser(
+        "devices", parents=[common], help="list serial devices and what answers where",
+        description="List serial devices with their USB ids and probe each: SCIP VV (a "
+                    "Hokuyo laser), then a Dynamixel ping (the servo).")
+    p.add_argument("--port", metavar="PORT", action="append", default=[],
+                   help="also probe this port (a pseudo-terminal, for example); repeatable")
+    p.add_argument("--probe-timeout", metavar="SECONDS", type=float, default=0.3,
+                   help="how long each probe waits for an answer")
+    p.set_defaults(func=run_devices)
+
+
+# --- emulate -------------------------------------------------------------------------------
+
+def _range_source(config: Config, scene: str | None, seed: int) -> Any:
+    from app.hardware.emulate.ranges import BoxRoom
+
+    if not scene:
+        return BoxRoom(config.scanner)
+    try:
+        module = importlib.import_module("app.sim.simulator")
+    except ModuleNotFoundError as exc:
+        if exc.name and "app.sim.simulator".startswith(exc.name):
+            _err("guidedog: the scene simulator is not available yet; the emulated laser "
+                 "sees a 6 x 4 x 2.6 m box room instead")
+            return BoxRoom(config.scanner)
+        raise
+    return module.Simulator.from_scene_file(scene, config)
+
+
+def run_emulate(config: Config, args: argparse.Namespace) -> int:
+    """Serve both emulated devices until interrupted."""
+    from app.hardware.emulate.rig import EmulatedRig
+
+    try:
+        faults = parse_faults(args.faults)
+    except ValueError as exc:
+        raise InputError(f"emulate --faults: {exc}") from None
+    if not args.time_scale > 0:
+        raise InputError(f"emulate --time-scale {args.time_scale}: must be positive")
+    source = _range_source(config, args.scene, config.analysis.seed)
+    rig = EmulatedRig(config.scanner, source, faults, args.time_scale, args.fault_after,
+                      config.sources.servo_id, seed=config.analysis.seed)
+    rig.start()
+    try:
+        print(rig.laser_path, flush=True)
+        print(rig.servo_path, flush=True)
+        threading.Event().wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        rig.stop()
+    return 0
+
+
+# --- scan ----------------------------------------------------------------------------------
+
+def run_scan(config: Config, args: argparse.Namespace) -> int:
+    """One sweep into a cloud file; nothing is written unless the sweep completed."""
+    from app.hardware.cloud_out import check_cloud_path, write_points
+    from app.hardware.sweep import HardwareScanner
+    from app.scan.lines import assemble
+
+    out = check_cloud_path(args.out)
+    sources = dataclasses.replace(config.sources,
+                                  laser_port=args.laser or config.sources.laser_port,
+                                  servo_port=args.servo or config.sources.servo_port)
+    config = dataclasses.replace(config, sources=sources)
+    quiet = config.quiet
+
+    def progress(fraction: float) -> None:
+        if not quiet:
+            _err(f"scan: {round(fraction * 100)} %")
+
+    scanner = HardwareScanner(config)
+    try:
+        lines = scanner.sweep(progress)
+    finally:
+        scanner.close()
+    cloud = assemble(lines, config.scanner)
+    if len(cloud) == 0:
+        raise DeviceError("scan: the laser returned nothing usable; no cloud written")
+    write_points(out, cloud.points)
+    if not quiet:
+        _err(f"scan: {len(lines)} lines, {len(cloud)} points written to {out}")
+    return 0
+
+
+# --- devices -------------------------------------------------------------------------------
+
+def _probe(port: str, config: Config, timeout_s: float) -> str:
+    from app.hardware.dynamixel import Ex106
+    from app.hardware.hokuyo import Utm30lx
+
+    laser = Utm30lx(port, config.sources.laser_baudrate, timeout_s)
+    try:
+        laser.open()
+        prod = laser.version.get("PROD", "?")
+        serial_no = laser.version.get("SERI", "?")
+        return f"SCIP 2.0 laser: {prod} (serial {serial_no})"
+    except DeviceError:
+        pass
+    finally:
+        laser.close()
+    servo = Ex106(port, config.sources.servo_baudrate, config.sources.servo_id, timeout_s,
+                  packet_timeout_ms=min(100.0, timeout_s * 1000.0))
+    try:
+        servo.open()
+        name = "EX-106+" if servo.model == 107 else f"model {servo.model}"
+        return f"Dynamixel servo id {config.sources.servo_id}: {name}"
+    except DeviceError as exc:
+        if "model" in str(exc):
+            return f"Dynamixel servo id {config.sources.servo_id}: {exc}"
+        return "no answer (neither SCIP nor Dynamixel)"
+    finally:
+        servo.close()
+
+
+def run_devices(config: Config, args: argparse.Namespace) -> int:
+    """List serial ports (USB ids) and what answers on each."""
+    from serial.tools import list_ports
+
+    rows: list[tuple[str, str]] = []
+    for info in sorted(list_ports.comports(), key=lambda i: i.device):
+        usb = ""
+        if info.vid is not None and info.pid is not None:
+            vidpid = f"{info.vid:04x}:{info.pid:04x}"
+            usb = f" [{vidpid}{' ' + USB_IDS[vidpid] if vidpid in USB_IDS else ''}]"
+        desc = info.description if info.description and info.description != "n/a" else ""
+        rows.append((info.device, f"{desc}{usb}".strip()))
+    known = {r[0] for r in rows}
+    rows += [(p, "given with --port") for p in args.port if p not in known]
+    if not rows:
+        _err("devices: no serial devices found")
+        return 0
+    for device, desc in rows:
+        answer = _probe(device, config, args.probe_timeout)
+        print(f"{device}\t{desc or '-'}\t{answer}", flush=True)
+    return 0
