@@ -48,6 +48,8 @@ class Analysis:
     grid: FloorGrid | None = None
     walls: list[WallSegment] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
+    full_user_points: np.ndarray | None = None
+    context: dict[str, Any] = field(default_factory=dict)
 
 
 Detector = Callable[[Analysis, AnalysisConfig], None]
@@ -115,13 +117,17 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
             plane_of[p.inliers] = k
         analysis.plane_of = plane_of
         # the map uses every return, not only the centroids: far floor is sparse
-        analysis.grid = project(frame.to_user(points), cfg)
+        analysis.full_user_points = frame.to_user(points)
+        analysis.context["full_sensor_points"] = points
+        analysis.grid = project(analysis.full_user_points, cfg)
     t = lap("projection", t)
 
     if frame is not None and not fast:
         vertical = [k for k, r in enumerate(roles) if r == "wall"]
+        ceiling_h = (floor.offset - planes[ceiling].oriented(floor.normal).offset
+                     if ceiling is not None else None)
         analysis.walls = wall_segments(analysis.user_points, [planes[k].inliers for k in vertical],
-                                       vertical)
+                                       vertical, ceiling_h)
         t = lap("walls", t)
         for detector in (default_detectors() if detectors is None else detectors):
             detector(analysis, cfg)

@@ -4,9 +4,9 @@ Matching rules (also printed by ``guidedog evaluate --help``):
 
 - floor: the error of the scanner height (metres) and the angle between the found and the true
   floor normal (degrees).
-- walls: a true wall at least 1 metre long is found when a found wall lies along it: both found
-  endpoints within 0.2 metres of the true wall's line, directions within 5 degrees, and the
-  found segment covering at least half of the true one.
+- walls: a true wall whose part the scanner sees is at least 1 metre long is found when a found
+  wall lies along it: both found endpoints within 0.2 metres of the true wall's line,
+  directions within 5 degrees, and the found segment covering at least half of the seen part.
 - doors, windows: found when a found one's centre is within 0.5 metres of the true centre;
   a door's state is right when it equals the true state.
 - hazards: a true hazard whose region is within 6 metres is found when a found hazard of the
@@ -63,7 +63,8 @@ def _line_fit(found: dict[str, Any], true: dict[str, Any]) -> bool:
 
 
 def score_walls(found: list[dict], true: list[dict]) -> dict[str, Any]:
-    targets = [w for w in true if w["length"] >= 1.0]
+    targets = [{"id": w["id"], **w["visible"]} for w in true
+               if "visible" in w and w["visible"]["length"] >= 1.0]
     hit = [any(_line_fit(f, t) for f in found) for t in targets]
     return {"true": len(targets), "found": int(sum(hit)), "detected": len(found),
             "missed": [t["id"] for t, h in zip(targets, hit, strict=True) if not h]}

@@ -1,0 +1,19 @@
+"""Scene understanding: hazards, doors, windows and objects on top of the analysis engine.
+
+Pure logic. Each detector takes the :class:`~app.analysis.pipeline.Analysis` and the analysis
+settings, and adds to its model; the pipeline runs them in this order and times each.
+"""
+
+from __future__ import annotations
+
+from app.understanding.floorhazards import detect_floor_hazards
+from app.understanding.hazards import finish_hazards
+from app.understanding.objects import detect_objects
+from app.understanding.openings import detect_openings
+
+detect_floor_hazards.timing_name = "floor_hazards"  # type: ignore[attr-defined]
+finish_hazards.timing_name = "hazards"  # type: ignore[attr-defined]
+detect_openings.timing_name = "openings"  # type: ignore[attr-defined]
+detect_objects.timing_name = "objects"  # type: ignore[attr-defined]
+
+DETECTORS = (detect_floor_hazards, detect_openings, detect_objects, finish_hazards)

@@ -1,0 +1,363 @@
+"""Hazards of the floor itself: steps, stairs, drop-offs and ramps.
+
+Every return is binned into the floor map's cells in the user frame. Cells whose returns lie
+below the floor form *lower* regions (a step down, a stairwell, the road beyond a kerb); cells
+with no floor whose returns stand a little above it form *raised* regions (a platform, stairs
+going up). Each region's distinct surface levels tell a step (one level) from stairs (two or
+more levels a consistent rise apart). An unknown stretch right after a floor edge, with no
+return at any height, is a possible drop. Ramps are the sloped planes beside the floor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.analysis.grid import UNKNOWN, WALKABLE
+from app.analysis.pipeline import Analysis
+from app.config import AnalysisConfig
+from app.understanding.regions import ZBuffer, cell_outline, cell_stats, components
+
+MIN_STEP_M = 0.045          # a level change smaller than this is no step
+RISE_RANGE = (0.08, 0.25)   # a stair riser
+MAX_STEP_UP_M = 0.32        # a platform higher than this is furniture, not a step
+MIN_RAISED_AREA_M2 = 0.45
+RAISED_BAND_M = 1.0         # returns up to this height describe a raised surface
+MERGE_CELLS = 5             # lower cells this close belong to one hazard
+FLAT_SD_M = 0.03            # a cell whose returns spread less than this is a level surface
+CEILING_FREE_M = 1.8        # returns above this height do not hide a drop (the ceiling)
+DROP_RANGE_M = 4.0          # possible drops are looked for this close (scan rings are dense)
+EMPTY_RUN = 3               # cells of nothing after a floor edge that make a possible drop
+
+
+@dataclass
+class FloorHazard:
+    """A hazard found in the floor map, before ids and severity are given."""
+
+    type: str
+    cells: np.ndarray          # (K, 2) row, col
+    height: float
+    extra: dict
+
+
+def _medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-cell median of ``h`` and the count, for the cells ``flat``."""
+    n = np.bincount(flat, minlength=size)
+    med = np.full(size, np.nan)
+    if len(flat) == 0:
+        return med, n
+    order = np.lexsort((h, flat))
+    f, v = flat[order], h[order]
+    starts = np.flatnonzero(np.r_[True, f[1:] != f[:-1]])
+    counts = np.diff(np.r_[starts, len(f)])
+    med[f[starts]] = v[starts + counts // 2]
+    return med, n
+
+
+def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
+           min_share: float = 0.06) -> list[float]:
+    """Distinct surface levels among per-cell heights: weighted medians of tight groups."""
+    if len(values) == 0:
+        return []
+    order = np.argsort(values)
+    v, w = values[order], weights[order]
+    cuts = np.flatnonzero(np.diff(v) > gap) + 1
+    out = []
+    total = w.sum()
+    for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(v)], strict=True):
+        share = w[a:b].sum() / total
+        if share >= min_share and b - a >= 2:
+            cw = np.cumsum(w[a:b])
+            out.append(float(v[a:b][np.searchsorted(cw, cw[-1] / 2)]))
+    return out
+
+
+def _stairs(lv: list[float]) -> tuple[int, float] | None:
+    """Steps and rise when the levels (ordered away from the floor) form a flight."""
+    if len(lv) < 2:
+        return None
+    rises = np.abs(np.diff(np.r_[0.0, lv]))
+    inner = rises[1:]               # the first riser may be partly hidden: judge by the rest
+    if not np.all((inner >= RISE_RANGE[0]) & (inner <= RISE_RANGE[1])):
+        return None
+    if inner.max() > 1.5 * inner.min():
+        return None
+    rise = float(np.median(inner))
+    if not RISE_RANGE[0] * 0.5 <= rises[0] <= RISE_RANGE[1] * 1.6:
+        return None
+    return int(round(abs(lv[-1]) / rise)), rise
+
+
+def _grow(mask: np.ndarray, n: int) -> np.ndarray:
+    """The mask dilated by ``n`` cells (a square neighbourhood)."""
+    out = mask.copy()
+    for _ in range(n):
+        g = out.copy()
+        g[1:, :] |= out[:-1, :]
+        g[:-1, :] |= out[1:, :]
+        g[:, 1:] |= g[:, :-1].copy()
+        g[:, :-1] |= g[:, 1:].copy()
+        out = g
+    return out
+
+
+def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec) -> np.ndarray:
+    """The unknown cells between the user's floor and a lower region: where the floor ends.
+
+    Along the line from the user to each of the region's nearest cells, the cells after the
+    last walkable one belong to the hazard, so that its nearest point is the floor's edge.
+    """
+    cells = np.argwhere(region)
+    gx, gy = spec.centers()
+    d = np.hypot(gx[region], gy[region])
+    near = cells[np.argsort(d)[: max(1, min(len(d), 12))]]
+    out = []
+    res = spec.resolution
+    for r, c in near:
+        x, y = gx[r, c], gy[r, c]
+        dist = float(np.hypot(x, y))
+        t = np.linspace(0.0, 1.0, max(2, int(dist / (res / 2))))
+        rr = np.floor((y * t - spec.origin[1]) / res).astype(int)
+        cc = np.floor((x * t - spec.origin[0]) / res).astype(int)
+        ok = (rr >= 0) & (rr < spec.shape[0]) & (cc >= 0) & (cc < spec.shape[1])
+        rr, cc = rr[ok], cc[ok]
+        walk = walkable[rr, cc]
+        if not walk.any():
+            continue
+        last = int(np.flatnonzero(walk)[-1])
+        seg = np.stack([rr[last + 1:], cc[last + 1:]], axis=1)
+        if len(seg):
+            out.append(seg)
+    return np.unique(np.concatenate(out), axis=0) if out else np.zeros((0, 2), dtype=int)
+
+
+def _touching(region: np.ndarray, target: np.ndarray) -> bool:
+    """Whether a region of cells touches (8-neighbours) any target cell."""
+    grown = region.copy()
+    grown[1:, :] |= region[:-1, :]
+    grown[:-1, :] |= region[1:, :]
+    grown[:, 1:] |= grown[:, :-1].copy()
+    grown[:, :-1] |= grown[:, 1:].copy()
+    return bool((grown & target).any())
+
+
+def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
+    """Find steps, stairs, drop-offs and ramps; store them in ``a.context['floor_hazards']``."""
+    grid = a.grid
+    spec = grid.spec
+    size = spec.shape[0] * spec.shape[1]
+    pts = a.full_user_points
+    flat, inside = spec.cells(pts[:, :2])
+    h = pts[:, 2]
+    tol = cfg.floor_tolerance_m
+    found: list[FloorHazard] = []
+    res = spec.resolution
+    claimed = np.zeros(spec.shape, dtype=bool)
+
+    ramps = _ramps(a, cfg, claimed)
+    found += ramps
+
+    # lower regions: cells whose returns lie below the floor; near ones merged into one
+    below = inside & (h < -tol) & (h > -5.0)
+    med_below, n_below = _medians(flat[below], h[below], size)
+    _, _, sd_below = cell_stats(flat[below], h[below], size)
+    floor_n = grid.floor.ravel()
+    lower = ((n_below >= 2) & (n_below > floor_n)).reshape(spec.shape) & ~claimed
+    walkable = grid.cells == WALKABLE
+    labels, count = components(_grow(lower, MERGE_CELLS) & ~walkable, diagonal=True)
+    for k in range(count):
+        region = (labels == k) & lower
+        if region.sum() < 3 or not _touching(_grow(region, MERGE_CELLS), walkable):
+            continue
+        idx = np.flatnonzero(region.ravel())
+        use = idx[sd_below[idx] < FLAT_SD_M]          # horizontal surfaces only, no faces
+        if len(use) < 2:
+            continue
+        lv = sorted(levels(med_below[use], n_below[use].astype(float)), reverse=True)
+        if not lv or abs(lv[0]) < MIN_STEP_M:
+            continue
+        cells = np.concatenate([np.argwhere(region), _edge_cells(region, walkable, spec)])
+        st = _stairs(lv)
+        if st is not None:
+            steps, rise = st
+            found.append(FloorHazard("stairs_down", cells, -steps * rise,
+                                     {"steps": steps, "rise": round(rise, 3)}))
+        elif abs(lv[-1]) <= MAX_STEP_UP_M:
+            found.append(FloorHazard("step_down", cells, lv[-1], {}))
+        else:
+            found.append(FloorHazard("drop_off", cells, lv[-1], {}))
+        claimed[cells[:, 0], cells[:, 1]] = True
+
+    found = _merge_lower(found, spec.shape)
+
+    # raised regions: no floor, returns a little above it (walls' own returns left out)
+    band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~_on_walls(a, cfg)
+    med_up, n_up = _medians(flat[band], h[band], size)
+    raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
+    labels, count = components(raised, diagonal=False)
+    for k in range(count):
+        region = labels == k
+        area = region.sum() * res * res
+        if area < MIN_RAISED_AREA_M2:
+            continue
+        rows, cols = np.nonzero(region)
+        if min(np.ptp(rows), np.ptp(cols)) + 1 < 0.5 / res:
+            continue
+        idx = np.flatnonzero(region.ravel())
+        lv = sorted(levels(med_up[idx], n_up[idx].astype(float)))
+        st = _stairs(lv)
+        cells = np.argwhere(region)
+        if st is not None:
+            _, rise = st
+            # treads above the scanner show only their risers: count to the flight's top
+            top = float(np.percentile(med_up[idx], 97))
+            steps = max(len(lv), int(round(top / rise + 0.5)))
+            found.append(FloorHazard("stairs_up", cells, steps * rise,
+                                     {"steps": steps, "rise": round(rise, 3)}))
+            claimed |= region
+        elif len(lv) == 1 and lv[0] <= MAX_STEP_UP_M:
+            top = med_up[idx]
+            if np.mean(np.abs(top - lv[0]) < 0.05) >= 0.8:
+                found.append(FloorHazard("step_up", cells, lv[0], {}))
+                claimed |= region
+
+    found += _possible_drops(a, cfg, claimed, flat, inside)
+    a.context["floor_hazards"] = found
+    a.context["structure_cells"] = claimed
+
+
+DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
+
+
+def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[FloorHazard]:
+    """One hazard for one edge: lower regions within a metre of each other are merged (the
+    more dangerous type and the deeper height win)."""
+    lower = [h for h in found if h.type in DOWN_RANK]
+    rest = [h for h in found if h.type not in DOWN_RANK]
+    merged: list[FloorHazard] = []
+    for h in sorted(lower, key=lambda h: -len(h.cells)):
+        mask = np.zeros(shape, dtype=bool)
+        mask[h.cells[:, 0], h.cells[:, 1]] = True
+        near = _grow(mask, 10)
+        for m in merged:
+            if near[m.cells[:, 0], m.cells[:, 1]].any():
+                m.cells = np.unique(np.concatenate([m.cells, h.cells]), axis=0)
+                if DOWN_RANK[h.type] > DOWN_RANK[m.type]:
+                    m.type, m.extra = h.type, h.extra
+                m.height = min(m.height, h.height) if m.type != "stairs_down" else m.height
+                break
+        else:
+            merged.append(h)
+    return rest + merged
+
+
+def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
+    """Which of all returns lie on a wall's plane."""
+    on = np.zeros(len(a.full_user_points), dtype=bool)
+    sensor = a.context.get("full_sensor_points")
+    if sensor is None:
+        return on
+    for k, role in enumerate(a.roles):
+        if role in ("wall", "ceiling"):
+            p = a.planes[k]
+            on |= np.abs(sensor @ p.normal + p.offset) < cfg.ransac_distance_m
+    return on
+
+
+def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorHazard]:
+    """Sloped planes beside the floor, gentler than ``ramp_max_deg``."""
+    out = []
+    spec = a.grid.spec
+    z = a.floor.normal
+    for k, (p, role) in enumerate(zip(a.planes, a.roles, strict=True)):
+        if role != "other" or k == a.floor.plane:
+            continue
+        n = p.oriented(z).normal
+        tilt = float(np.degrees(np.arccos(np.clip(n @ z, -1, 1))))
+        if not 2.0 <= tilt <= cfg.ramp_max_deg:
+            continue
+        pts = a.user_points[p.inliers]
+        pts = pts[(np.abs(pts[:, 2]) > cfg.floor_tolerance_m) & (pts[:, 2] > -1.0)
+                  & (pts[:, 2] < 0.5)]
+        if len(pts) < 20:
+            continue
+        flat, inside = spec.cells(pts[:, :2])
+        mask = np.zeros(spec.shape[0] * spec.shape[1], dtype=bool)
+        mask[flat[inside]] = True
+        mask = mask.reshape(spec.shape) & ~claimed
+        labels, count = components(mask, diagonal=True)
+        if count == 0:
+            continue
+        sizes = np.bincount(labels[labels >= 0])
+        mask = labels == int(np.argmax(sizes))
+        keep = mask.ravel()[np.where(inside, flat, 0)] & inside
+        pts = pts[keep]
+        h = pts[:, 2]
+        if mask.sum() < 6 or np.ptp(h) < MIN_STEP_M:
+            continue
+        if not _touching(mask, a.grid.cells == WALKABLE):
+            continue
+        nu = a.frame.axes @ n                       # the normal in the user frame
+        downhill = nu[:2] / max(np.linalg.norm(nu[:2]), 1e-9)
+        centre = pts[:, :2].mean(axis=0)
+        going_down = float(downhill @ centre) > 0
+        out.append(FloorHazard("ramp_down" if going_down else "ramp_up", np.argwhere(mask),
+                               -float(np.ptp(h)) if going_down else float(np.ptp(h)),
+                               {"slope_deg": round(tilt, 1)}))
+        claimed |= mask
+    return out
+
+
+def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat: np.ndarray,
+                    inside: np.ndarray) -> list[FloorHazard]:
+    """Floor edges followed, away from the scanner, by EMPTY_RUN cells with no return at all."""
+    grid = a.grid
+    spec = grid.spec
+    size = spec.shape[0] * spec.shape[1]
+    low = inside & (a.full_user_points[:, 2] < CEILING_FREE_M)
+    any_return = (np.bincount(flat[low], minlength=size) > 0).reshape(spec.shape)
+    gx, gy = spec.centers()
+    dist = np.hypot(gx, gy)
+    walk = (grid.cells == WALKABLE) & (dist <= DROP_RANGE_M) & (dist > 0.3)
+    ux, uy = gx / np.maximum(dist, 1e-9), gy / np.maximum(dist, 1e-9)
+    res = spec.resolution
+    empty_all = np.ones(spec.shape, dtype=bool)
+    rows, cols = np.indices(spec.shape)
+    for k in range(1, EMPTY_RUN + 1):
+        r = np.clip(np.round(rows + uy * k).astype(int), 0, spec.shape[0] - 1)
+        c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
+        empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
+    edge = walk & empty_all & ~_grow(claimed, 2 * MERGE_CELLS)
+    zbuf = ZBuffer(a.full_user_points, a.floor.offset)
+    labels, count = components(edge, diagonal=True)
+    out = []
+    ang = np.arctan2(gy, gx)
+    for k in range(count):
+        region = labels == k
+        # an edge across the rays at least 30 cm long; along them it is a shadow's side
+        span = np.ptp(np.unwrap(np.sort(ang[region]))) * float(dist[region].mean())
+        if span < 0.3:
+            continue
+        cells = np.argwhere(region)
+        # the hazard is the unknown band beyond the edge
+        band = []
+        for step in range(1, EMPTY_RUN + 1):
+            rr = np.round(cells[:, 0] + uy[region] * step).astype(int)
+            cc = np.round(cells[:, 1] + ux[region] * step).astype(int)
+            band.append(np.stack([rr, cc], axis=1))
+        far = band[-1]
+        tx = spec.origin[0] + (far[:, 1] + 0.5) * res
+        ty = spec.origin[1] + (far[:, 0] + 0.5) * res
+        ground = np.stack([tx, ty, np.zeros_like(tx)], axis=1)
+        if np.mean(zbuf.blocked(ground)) >= 0.5:     # a shadow: something stands in the way
+            continue
+        # the depth is not known: height 0 with "possible" set, said as a possible drop
+        out.append(FloorHazard("drop_off", np.concatenate(band), 0.0, {"possible": True}))
+    return out
+
+
+def outline(h: FloorHazard, a: Analysis) -> np.ndarray:
+    """The floor-plan polygon of a hazard's cells."""
+    spec = a.grid.spec
+    return cell_outline(h.cells, spec.origin, spec.resolution)

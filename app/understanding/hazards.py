@@ -1,0 +1,74 @@
+"""Hazard items of the scene model: position, region, signed height, severity; ``!`` cells."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from app.analysis.geometry2d import nearest_in_polygon, placed
+from app.analysis.grid import HAZARD
+from app.analysis.pipeline import Analysis
+from app.config import AnalysisConfig
+from app.understanding.floorhazards import FloorHazard, outline
+
+# How dangerous each type is before nearness: a missed drop is the worst error there is.
+DANGER = {"drop_off": 3, "stairs_down": 3, "step_down": 2, "stairs_up": 2, "step_up": 2,
+          "low_obstacle": 2, "overhang": 2, "ramp_down": 1, "ramp_up": 1}
+AHEAD_DEG = 45.0
+
+
+def severity(kind: str, distance: float, bearing_deg: float) -> str:
+    """urgent / warning / info from the type's danger and how near and ahead it is.
+
+    A drop, stairs down or any step within 2 metres ahead is urgent; within 2 metres elsewhere,
+    or up to 4 metres ahead, a warning; farther, information.
+    """
+    score = DANGER[kind]
+    ahead = abs(bearing_deg) <= AHEAD_DEG
+    if distance <= 2.0:
+        score += 1 + (ahead and kind in ("drop_off", "stairs_down", "step_down"))
+    elif distance > 4.0 or not ahead:
+        score -= 1
+    if score >= 4:
+        return "urgent"
+    if score >= 2:
+        return "warning"
+    return "info"
+
+
+def hazard_item(kind: str, poly: np.ndarray, height: float, extra: dict[str, Any]) -> dict:
+    """One ``hazards`` entry (without its id)."""
+    near = nearest_in_polygon(poly) if len(poly) else np.zeros(2)
+    where = placed(near)
+    item = {"type": kind, "position": [round(float(near[0]), 3), round(float(near[1]), 3)],
+            "region": [[round(float(x), 3), round(float(y), 3)] for x, y in poly],
+            "height": round(float(height), 3), **where,
+            "severity": severity(kind, where["distance"], where["bearing_deg"])}
+    item.update(extra)
+    return item
+
+
+def finish_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
+    """Turn every detector's hazards into model items, nearest first, and mark their cells."""
+    items = []
+    cells = a.grid.cells
+    for h in a.context.get("floor_hazards", []):
+        items.append(hazard_item(h.type, outline(h, a), h.height, h.extra))
+        _mark(cells, h)
+    for kind, poly, height, extra, hc in a.context.get("object_hazards", []):
+        items.append(hazard_item(kind, poly, height, extra))
+        if hc is not None:
+            _mark(cells, FloorHazard(kind, hc, height, {}))
+    rank = {"urgent": 0, "warning": 1, "info": 2}
+    items.sort(key=lambda it: (rank[it["severity"]], it["distance"]))
+    for k, it in enumerate(items, 1):
+        it["id"] = f"hazard-{k}"
+    a.model["hazards"] = items
+
+
+def _mark(cells: np.ndarray, h: FloorHazard) -> None:
+    r, c = h.cells[:, 0], h.cells[:, 1]
+    ok = (r >= 0) & (r < cells.shape[0]) & (c >= 0) & (c < cells.shape[1])
+    cells[r[ok], c[ok]] = HAZARD
+

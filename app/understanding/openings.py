@@ -1,0 +1,157 @@
+"""Doors and windows: openings in the wall lines.
+
+Each wall's returns are laid out on the wall itself (position along it, height). A door is a
+stretch, 0.6 to 1.4 metres wide, where the wall has no returns from the floor to door height
+but wall on both sides; a window a stretch where the wall stops at a sill and starts again
+above (glass returns nothing). Occlusion is told apart from an opening by looking in front of
+the wall: an opening has nothing standing before it. A door is closed when a surface fills it
+just behind the wall's face (a leaf in its frame), open when the space beyond shows through it
+(or its leaf stands turned beside it), and unknown otherwise.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from app.analysis.geometry2d import placed
+from app.analysis.pipeline import Analysis
+from app.analysis.walls import WallSegment
+from app.config import AnalysisConfig
+from app.understanding.regions import ZBuffer
+
+BIN_M = 0.05
+IN_PLANE_M = 0.02
+DENSE = 0.6                 # share of wall seen on each side of an opening
+DOOR_WIDTH = (0.6, 1.6)
+WINDOW_WIDTH = (0.4, 3.5)
+DOOR_TOP_M = 1.8
+MIN_SILL_M = 0.3
+MIN_PANE_M = 0.5
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Start and end (exclusive) of every run of True."""
+    d = np.diff(np.r_[0, mask.astype(np.int8), 0])
+    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1), strict=True))
+
+
+def _wall_layout(w: WallSegment, pts: np.ndarray) -> dict[str, np.ndarray]:
+    """Position along the wall ``s``, signed distance in front of it ``d``, height ``z``."""
+    xy = pts[:, :2]
+    return {"s": xy @ w.direction, "d": xy @ w.normal + w.offset, "z": pts[:, 2]}
+
+
+def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
+    """Add ``doors`` and ``windows`` to the model."""
+    doors: list[dict[str, Any]] = []
+    windows: list[dict[str, Any]] = []
+    pts = a.user_points
+    zbuf = a.context.get("zbuffer") or ZBuffer(a.full_user_points, a.floor.offset)
+    a.context["zbuffer"] = zbuf
+    for k, w in enumerate(a.walls):
+        near = np.abs(pts[:, :2] @ w.normal + w.offset) < 2.5
+        lay = _wall_layout(w, pts[near])
+        s, d, z = lay["s"], lay["d"], lay["z"]
+        lo, hi = w.s0 - 0.1, w.s1 + 0.1
+        nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
+        col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
+        along = (s >= lo) & (s <= hi)
+        # a (column, height) bin is wall when its returns lie, on average, on the wall's face
+        # (a closed door's leaf stands a few centimetres behind it)
+        close = along & (np.abs(d) < 0.15)
+        zb = np.clip((z / 0.1).astype(int), 0, 29)
+        key = col[close] * 30 + zb[close]
+        n = np.bincount(key, minlength=nb * 30)
+        mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
+        occ = ((n > 0) & (np.abs(mean_d) < IN_PLANE_M)).reshape(nb, 30)
+        # a column filled top to bottom with returns off the face is an open leaf's edge
+        leafy = along & (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
+        off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
+        filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
+        seen = occ.any(axis=1) | filled
+        # a column is a door column when the wall is missing from 0.15 m to DOOR_TOP_M
+        door_col = ~occ[:, 2:int(DOOR_TOP_M * 10)].any(axis=1) & ~filled
+        low_wall = occ[:, 1:6].any(axis=1)
+        wall_id = f"wall-{k + 1}"
+        for a0, a1 in _runs(door_col):
+            width = (a1 - a0) * BIN_M
+            if not DOOR_WIDTH[0] <= width <= DOOR_WIDTH[1]:
+                continue
+            if not _framed(seen, a0, a1):
+                continue                     # not framed by wall on both sides
+            s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
+            state = _door_state(zbuf, w, s, d, z, s0, s1)
+            if state is not None:
+                doors.append(_item(w, (s0 + s1) / 2, width, wall_id, state=state))
+        # windows: wall below a sill, then nothing for at least MIN_PANE_M
+        win_col = np.zeros(nb, dtype=bool)
+        sill = np.full(nb, np.nan)
+        for c in np.flatnonzero(low_wall & ~door_col):
+            filled = np.flatnonzero(occ[c, 1:])
+            gaps = np.flatnonzero(np.diff(filled) > MIN_PANE_M * 10)
+            if len(gaps):
+                bottom = (filled[gaps[0]] + 2) * 0.1
+                if bottom >= MIN_SILL_M:
+                    win_col[c] = True
+                    sill[c] = bottom
+        for a0, a1 in _runs(win_col):
+            width = (a1 - a0) * BIN_M
+            if not WINDOW_WIDTH[0] <= width <= WINDOW_WIDTH[1]:
+                continue
+            s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
+            height = float(np.nanmedian(sill[a0:a1]))
+            if not _framed(seen, a0, a1) or _through(zbuf, w, s0, s1, height + 0.1,
+                                                      height + MIN_PANE_M) < 0.6:
+                continue
+            windows.append(_item(w, (s0 + s1) / 2, width, wall_id,
+                                 sill_height=round(height, 2)))
+    for kind, items in (("door", doors), ("window", windows)):
+        items.sort(key=lambda it: it["distance"])
+        for i, it in enumerate(items, 1):
+            it["id"] = f"{kind}-{i}"
+    a.model["doors"] = doors
+    a.model["windows"] = windows
+
+
+def _item(w: WallSegment, s: float, width: float, wall_id: str, **extra: Any) -> dict:
+    c = -w.offset * w.normal + s * w.direction
+    return {"wall": wall_id, "center": [round(float(c[0]), 3), round(float(c[1]), 3)],
+            "width": round(float(width), 2), **placed(c), **extra}
+
+
+def _framed(seen: np.ndarray, a0: int, a1: int, n: int = 10) -> bool:
+    """Whether wall is seen on both sides of the columns ``a0 .. a1``."""
+    return bool(seen[max(a0 - n, 0):a0].any() and seen[a1:a1 + n].any())
+
+
+def _targets(w: WallSegment, s0: float, s1: float, z0: float, z1: float) -> np.ndarray:
+    ss, zz = np.meshgrid(np.linspace(s0 + 0.1, s1 - 0.1, 5), np.linspace(z0, z1, 4))
+    xy = -w.offset * w.normal + ss.reshape(-1, 1) * w.direction
+    return np.column_stack([xy, zz.ravel()])
+
+
+def _through(zbuf: ZBuffer, w: WallSegment, s0: float, s1: float, z0: float,
+             z1: float) -> float:
+    """Share of the beams toward the stretch ``s0 .. s1``, ``z0 .. z1`` high, of the wall that
+    went through it (a return well beyond, or none): an opening, not a shadow or a gap in the
+    sampling."""
+    rng, near = zbuf.nearest(_targets(w, s0, s1, z0, z1))
+    return float(np.mean(near > rng + 0.3))
+
+
+def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: np.ndarray,
+                s0: float, s1: float) -> str | None:
+    """closed: a leaf fills the opening just behind the wall's face; open: the beams go through;
+    None: no evidence of a door (a shadow, or too few returns to tell)."""
+    inner = (s > s0 + 0.08) & (s < s1 - 0.08) & (z > 0.15) & (z < DOOR_TOP_M)
+    key = ((s[inner] - s0) / 0.1).astype(int) * 100 + (z[inner] / 0.1).astype(int)
+    behind = (d[inner] < -0.015) & (d[inner] > -0.3)
+    bins = np.unique(key)
+    leaf_bins = np.unique(key[behind])
+    if len(leaf_bins) >= 5 and len(leaf_bins) >= 0.7 * len(bins):
+        return "closed"
+    if _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M) >= 0.6:
+        return "open"
+    return None

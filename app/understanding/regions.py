@@ -1,0 +1,145 @@
+"""Grid regions: connected components, outlines and per-cell statistics, all vectorised."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def components(mask: np.ndarray, diagonal: bool = False) -> tuple[np.ndarray, int]:
+    """Label the connected regions of a boolean grid.
+
+    Label propagation with pointer jumping: every cell takes the smallest label among itself
+    and its neighbours until nothing changes (a few tens of whole-array steps).
+
+    Args:
+        mask: ``(R, C)`` cells that belong to some region.
+        diagonal: 8-connected when True, else 4-connected.
+
+    Returns:
+        ``(labels, n)``: ``(R, C)`` int64 labels 0..n-1 for region cells, -1 elsewhere.
+    """
+    rows, cols = mask.shape
+    big = rows * cols
+    lab = np.where(mask, np.arange(big).reshape(rows, cols), big)
+    shifts = [(0, 1), (1, 0)] + ([(1, 1), (1, -1)] if diagonal else [])
+    while True:
+        prev = lab
+        cur = lab.copy()
+        for dr, dc in shifts:
+            for sr, sc in ((dr, dc), (-dr, -dc)):
+                src = np.full_like(cur, big)
+                r0, r1 = max(sr, 0), rows + min(sr, 0)
+                c0, c1 = max(sc, 0), cols + min(sc, 0)
+                src[r0:r1, c0:c1] = prev[r0 - sr:r1 - sr, c0 - sc:c1 - sc]
+                np.minimum(cur, np.where(mask, src, big), out=cur)
+        flat = cur.ravel()
+        ok = flat < big
+        flat[ok] = np.minimum(flat[ok], flat[flat[ok]])      # pointer jumping
+        lab = flat.reshape(rows, cols)
+        if np.array_equal(lab, prev):
+            break
+    roots = np.unique(lab[mask])
+    out = np.full((rows, cols), -1, dtype=np.int64)
+    out[mask] = np.searchsorted(roots, lab[mask])
+    return out, len(roots)
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull of ``(N, 2)`` points, counter-clockwise (Andrew's monotone chain)."""
+    pts = np.unique(np.round(points, 4), axis=0)
+    if len(pts) < 3:
+        return pts
+
+    def half(seq: np.ndarray) -> list[np.ndarray]:
+        out: list[np.ndarray] = []
+        for p in seq:
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+
+def cell_outline(cells: np.ndarray, origin: tuple[float, float], res: float) -> np.ndarray:
+    """The convex outline of a set of grid cells ``(K, 2)`` (row, col) as a floor polygon."""
+    r, c = cells[:, 0].astype(np.float64), cells[:, 1].astype(np.float64)
+    corners = np.concatenate([np.stack([c + dc, r + dr], axis=1)
+                              for dr in (0, 1) for dc in (0, 1)])
+    boundary = corners * res + np.asarray(origin)
+    return convex_hull(boundary)
+
+
+def cell_stats(flat: np.ndarray, values: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray,
+                                                                        np.ndarray]:
+    """Count, mean and standard deviation of ``values`` per flat cell index."""
+    n = np.bincount(flat, minlength=size).astype(np.float64)
+    s = np.bincount(flat, weights=values, minlength=size)
+    s2 = np.bincount(flat, weights=values * values, minlength=size)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(n > 0, s / n, np.nan)
+        var = np.where(n > 0, s2 / n - mean * mean, np.nan)
+    return n, mean, np.sqrt(np.maximum(var, 0.0))
+
+
+def cell_max(flat: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """Maximum of ``values`` per flat cell index (-inf where empty)."""
+    out = np.full(size, -np.inf)
+    np.maximum.at(out, flat, values)
+    return out
+
+
+def cell_min(flat: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """Minimum of ``values`` per flat cell index (+inf where empty)."""
+    out = np.full(size, np.inf)
+    np.minimum.at(out, flat, values)
+    return out
+
+
+class ZBuffer:
+    """The nearest return in each direction seen from the scanner (0.5-degree bins).
+
+    A point the scanner did not see is in a shadow when a return lies nearer in its direction
+    (an obstacle in the way); when none does, the beams went past it (a drop, an opening).
+    """
+
+    BIN_DEG = 0.5
+
+    def __init__(self, user_points: np.ndarray, height: float):
+        self.height = height
+        rel = user_points - [0.0, 0.0, height]
+        az, el, rng = self._sph(rel)
+        self.n_az, self.n_el = int(360 / self.BIN_DEG), int(180 / self.BIN_DEG)
+        key = self._key(az, el)
+        self.near = np.full(self.n_az * self.n_el, np.inf)
+        np.minimum.at(self.near, key, rng)
+
+    def _sph(self, rel: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        rng = np.linalg.norm(rel, axis=1)
+        az = np.degrees(np.arctan2(rel[:, 1], rel[:, 0])) % 360.0
+        el = np.degrees(np.arcsin(np.clip(rel[:, 2] / np.maximum(rng, 1e-9), -1, 1))) + 90.0
+        return az, el, rng
+
+    def _key(self, az: np.ndarray, el: np.ndarray) -> np.ndarray:
+        ia = np.minimum((az / self.BIN_DEG).astype(np.int64), self.n_az - 1)
+        ie = np.minimum((el / self.BIN_DEG).astype(np.int64), self.n_el - 1)
+        return ie * self.n_az + ia
+
+    def nearest(self, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """For user-frame points ``(N, 3)``: their range from the scanner, and the nearest
+        return's range in their direction (inf where nothing returned)."""
+        rel = targets - [0.0, 0.0, self.height]
+        az, el, rng = self._sph(rel)
+        key = self._key(az, el)
+        near = np.minimum(self.near[key], self.near[np.minimum(key + 1, len(self.near) - 1)])
+        return rng, near
+
+    def blocked(self, targets: np.ndarray, margin: float = 0.3) -> np.ndarray:
+        """Whether the user-frame points ``(N, 3)`` are hidden behind a nearer return."""
+        rng, near = self.nearest(targets)
+        return near < rng - margin
