@@ -79,10 +79,10 @@ analysis:
   # RANSAC: a point within this distance (metres) of a plane is one of its inliers.
   ransac_distance_m: 0.03
   # RANSAC hypotheses per plane (all are evaluated: probability 1.0, deterministic).
-  ransac_iterations: 400
+  ransac_iterations: 250
   # RANSAC hypotheses are scored on an evenly spaced subset of this many points; the plane
   # is then refit on all its inliers.
-  ransac_sample_points: 6000
+  ransac_sample_points: 4000
   # Stop after this many planes.
   max_planes: 12
   # Stop when the best remaining plane has fewer points than this ...
@@ -143,6 +143,15 @@ console:
   # Metres one arrow-key step walks in a simulated scene, and degrees one turn turns.
   step_m: 0.5
   turn_deg: 30.0
+  # Radius of the walking user's body, metres: a step that would bring something nearer than
+  # this is a collision ("Bump: chair").
+  body_radius_m: 0.25
+  # Times a scan is tried again after the scanner stops answering, before giving up.
+  scan_retries: 2
+  # Words per minute one press of + (faster) or - (slower) changes the speech rate by.
+  rate_step_wpm: 25
+  # Messages the console keeps for r (repeat) and R (read back the history).
+  history_size: 200
   # The key map: key name -> action.
   keys:
     s: scan

@@ -6,6 +6,7 @@ settings, and adds to its model; the pipeline runs them in this order and times 
 
 from __future__ import annotations
 
+from app.understanding.cables import detect_cables
 from app.understanding.floorhazards import detect_floor_hazards
 from app.understanding.hazards import finish_hazards
 from app.understanding.objects import detect_objects
@@ -15,5 +16,7 @@ detect_floor_hazards.timing_name = "floor_hazards"  # type: ignore[attr-defined]
 finish_hazards.timing_name = "hazards"  # type: ignore[attr-defined]
 detect_openings.timing_name = "openings"  # type: ignore[attr-defined]
 detect_objects.timing_name = "objects"  # type: ignore[attr-defined]
+detect_cables.timing_name = "cables"  # type: ignore[attr-defined]
 
-DETECTORS = (detect_floor_hazards, detect_openings, detect_objects, finish_hazards)
+DETECTORS = (detect_floor_hazards, detect_openings, detect_objects, detect_cables,
+             finish_hazards)

@@ -17,7 +17,7 @@ import numpy as np
 from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.pipeline import Analysis
 from app.config import AnalysisConfig
-from app.understanding.regions import ZBuffer, cell_outline, cell_stats, components
+from app.understanding.regions import cell_outline, cell_stats, components, zbuffer
 
 MIN_STEP_M = 0.045          # a level change smaller than this is no step
 RISE_RANGE = (0.08, 0.25)   # a stair riser
@@ -329,7 +329,7 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
         empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
     edge = walk & empty_all & ~_grow(claimed, 2 * MERGE_CELLS)
-    zbuf = ZBuffer(a.full_user_points, a.floor.offset)
+    zbuf = zbuffer(a)
     labels, count = components(edge, diagonal=True)
     out = []
     ang = np.arctan2(gy, gx)

@@ -38,6 +38,8 @@ class Shape:
     mid_share: float
     levels: int
     seat: bool
+    hollow: bool
+    round: bool
 
 
 def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
@@ -70,7 +72,37 @@ def shape_of(pts: np.ndarray) -> Shape:
     return Shape(length=max(length, 0.05), width=max(width, 0.05), height=height,
                  top_share=float(np.mean(z > height - 0.15)),
                  mid_share=float(np.mean((z > 0.15) & (z < max(height - 0.2, 0.2)))),
-                 levels=levels, seat=bool(seat_band > 0.2))
+                 levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2]),
+                 round=_round(pts[:, :2]))
+
+
+def _hollow(xy: np.ndarray) -> bool:
+    """Returns at the front and the back of the footprint but few between (open shelves)."""
+    rel = xy - xy.mean(axis=0)
+    _, vecs = np.linalg.eigh(rel.T @ rel)
+    v = rel @ vecs[:, 0]
+    lo, hi = np.percentile(v, [2, 98])
+    if hi - lo < 0.2:
+        return False
+    t = (v - lo) / (hi - lo)
+    return bool(np.mean((t > 0.2) & (t < 0.8)) < 0.2)
+
+
+def _round(xy: np.ndarray) -> bool:
+    """Whether the footprint's returns lie on a circle of bin size (an algebraic circle fit)."""
+    if len(xy) < 10:
+        return False
+    c0 = xy.mean(axis=0)
+    rel = xy - c0
+    a = np.column_stack([2 * rel, np.ones(len(rel))])
+    b = (rel ** 2).sum(axis=1)
+    sol, *_ = np.linalg.lstsq(a, b, rcond=None)
+    centre = sol[:2]
+    radius = float(np.sqrt(max(sol[2] + centre @ centre, 0.0)))
+    if not 0.08 <= radius <= 0.3:
+        return False
+    resid = np.abs(np.hypot(*(rel - centre).T) - radius)
+    return bool(np.sqrt(np.mean(resid ** 2)) < 0.012)
 
 
 def classify(s: Shape) -> tuple[str, float]:
@@ -80,25 +112,25 @@ def classify(s: Shape) -> tuple[str, float]:
         return "pole", 0.8
     if 1.1 <= H <= 2.0 and L <= 0.6 and s.top_share >= 0.35 and s.mid_share <= 0.3:
         return "lamp", 0.7
-    if 1.4 <= H <= 2.05 and L <= 0.8 and W <= 0.6:
+    if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow:
         return "person", 0.7
     if H >= 1.0 and L >= 0.35:
-        if s.levels >= 3:
+        if s.levels >= 3 or s.hollow:
             return "shelf", 0.6
         return "cupboard", 0.6
-    if L >= 1.3 and 0.6 <= H <= 1.1:
+    if 0.78 <= H <= 1.1 and L >= 1.3 and W >= 0.5:
         return "sofa", 0.65
+    if 0.8 <= H <= 1.15 and L <= 0.8:
+        return "chair", 0.65
     if 0.6 <= H <= 0.9 and L >= 0.5 and W <= 0.15 and s.top_share >= 0.3:
         return "table", 0.45          # a table top's edge, seen from its own height
-    if 0.7 <= H <= 1.15 and L <= 0.8:
-        return "chair", 0.65
-    if 0.35 <= H <= 0.9 and L >= 0.6:
-        if L >= 1.0 and W <= 0.55 and H <= 0.6:
-            return "bench", 0.6
+    if 0.35 <= H <= 0.6 and L >= 0.7 and W <= 0.5:
+        return "bench", 0.6
+    if 0.35 <= H < 0.85 and L >= 0.5:
         if s.mid_share >= 0.4 and H >= 0.6:
             return "desk", 0.55
         return "table", 0.65
-    if H <= 0.75 and L <= 0.55 and W >= 0.6 * L and s.top_share < 0.5:
+    if H <= 0.8 and L <= 0.5 and (s.round or s.top_share < 0.5) and H >= 0.3:
         return "bin", 0.55
     if H <= 0.75 and L <= 1.0:
         return "box", 0.55
@@ -138,6 +170,8 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         occ = np.zeros(shape, dtype=bool)
         occ[ij[:, 0], ij[:, 1]] = True
         labels, count = components(occ, diagonal=True)
+        labels = _merge_clusters(labels, count, ij, obj[:, 2])
+        count = int(labels.max()) + 1 if labels.size and labels.max() >= 0 else 0
         point_label = labels[ij[:, 0], ij[:, 1]]
         order = np.argsort(point_label, kind="stable")
         bounds = np.searchsorted(point_label[order], np.arange(count + 1))
@@ -145,9 +179,10 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
             members = obj[order[bounds[k]:bounds[k + 1]]]
             if len(members) < MIN_POINTS:
                 continue
-            if _door_leaf(members, a):
+            shape = shape_of(members)
+            if _door_leaf(shape, members, a):
                 continue
-            item, hz = _object_item(members)
+            item, hz = _object_item(members, shape)
             if item is not None:
                 items.append(item)
                 hazards += hz
@@ -158,17 +193,50 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     a.context["object_hazards"] = hazards
 
 
-def _door_leaf(members: np.ndarray, a: Analysis) -> bool:
+MERGE_GAP_CELLS = 2          # clusters this close (10 cm) ...
+MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a shadow split it)
+
+
+def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
+                    z: np.ndarray) -> np.ndarray:
+    """Join clusters split by a shadow: nearly touching, with the same height."""
+    if count < 2:
+        return labels
+    lab = labels[ij[:, 0], ij[:, 1]]
+    heights = np.zeros(count)
+    for k in range(count):                          # one pass per cluster, not per point
+        zk = z[lab == k]
+        heights[k] = np.percentile(zk, 98) if len(zk) else 0.0
+    boxes = np.array([[*np.argwhere(labels == k).min(axis=0), *np.argwhere(labels == k).max(axis=0)]
+                      for k in range(count)])
+    parent = np.arange(count)
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    for i in range(count):
+        for j in range(i + 1, count):
+            gap = max(boxes[j, 0] - boxes[i, 2], boxes[i, 0] - boxes[j, 2],
+                      boxes[j, 1] - boxes[i, 3], boxes[i, 1] - boxes[j, 3])
+            if gap <= MERGE_GAP_CELLS and abs(heights[i] - heights[j]) <= MERGE_HEIGHT_M:
+                parent[root(j)] = root(i)
+    roots = np.array([root(k) for k in range(count)])
+    _, dense = np.unique(roots, return_inverse=True)
+    out = np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
+    return out
+
+
+def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
     """An open door's leaf: thin, door-high and door-wide, with an end at a wall."""
-    s = shape_of(members)
     if not (s.width <= 0.12 and 1.7 <= s.height <= 2.3 and 0.5 <= s.length <= 1.3):
         return False
     xy = members[:, :2]
     return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < 0.2 for w in a.walls)
 
 
-def _object_item(members: np.ndarray) -> tuple[dict[str, Any] | None, list[tuple]]:
-    s = shape_of(members)
+def _object_item(members: np.ndarray, s: Shape) -> tuple[dict[str, Any] | None, list[tuple]]:
     if s.height < 0.1 or (s.length < 0.08 and s.height < 0.3):
         return None, []                             # a speck: noise, not a thing
     cls, conf = classify(s)

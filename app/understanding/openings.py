@@ -19,7 +19,7 @@ from app.analysis.geometry2d import placed
 from app.analysis.pipeline import Analysis
 from app.analysis.walls import WallSegment
 from app.config import AnalysisConfig
-from app.understanding.regions import ZBuffer
+from app.understanding.regions import ZBuffer, zbuffer
 
 BIN_M = 0.05
 IN_PLANE_M = 0.02
@@ -48,8 +48,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     doors: list[dict[str, Any]] = []
     windows: list[dict[str, Any]] = []
     pts = a.user_points
-    zbuf = a.context.get("zbuffer") or ZBuffer(a.full_user_points, a.floor.offset)
-    a.context["zbuffer"] = zbuf
+    zbuf = zbuffer(a)
     for k, w in enumerate(a.walls):
         near = np.abs(pts[:, :2] @ w.normal + w.offset) < 2.5
         lay = _wall_layout(w, pts[near])

@@ -143,3 +143,11 @@ class ZBuffer:
         """Whether the user-frame points ``(N, 3)`` are hidden behind a nearer return."""
         rng, near = self.nearest(targets)
         return near < rng - margin
+
+
+def zbuffer(a) -> ZBuffer:
+    """The analysis's z-buffer, built once from the downsampled cloud and shared."""
+    z = a.context.get("zbuffer")
+    if z is None:
+        z = a.context["zbuffer"] = ZBuffer(a.user_points, a.floor.offset)
+    return z

@@ -1,0 +1,110 @@
+"""Cables across the floor: thin lines of returns just above it, where the density allows.
+
+A cable of one or two centimetres lies within the floor's own tolerance, so it is looked for
+separately: returns 1 to 5 centimetres above the floor, away from the foot of anything taller,
+binned on a 5-centimetre grid. Thin, straight runs of cells that line up (a cable is often seen
+in pieces between the scan rings) make a cable, reported as a low obstacle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.analysis.pipeline import Analysis
+from app.config import AnalysisConfig
+from app.understanding.regions import components
+
+CELL_M = 0.05
+LOW_BAND = (0.01, 0.05)
+NEAR_M = 1.0                 # nearer than this the floor's own noise is too close to tell
+FAR_M = 5.0                  # farther, the returns are too sparse
+MAX_WIDTH_M = 0.11          # including the cell itself
+MIN_PIECE_M = 0.2
+MIN_CABLE_M = 0.5
+ALIGN_DEG = 15.0
+ALIGN_OFFSET_M = 0.1
+
+
+def _pieces(a: Analysis) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+    """Thin straight runs of low returns: (centre, direction, half-length, height)."""
+    p = a.user_points
+    r = np.hypot(p[:, 0], p[:, 1])
+    low = (p[:, 2] > LOW_BAND[0]) & (p[:, 2] < LOW_BAND[1]) & (r >= NEAR_M) & (r <= FAR_M)
+    tall = (p[:, 2] >= LOW_BAND[1]) & (p[:, 2] < 1.0) & (r <= FAR_M + 1)
+    if low.sum() < 6:
+        return []
+    lo = np.array([-FAR_M - 1, -FAR_M - 1])
+    n = int(2 * (FAR_M + 1) / CELL_M)
+
+    def grid(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ij = np.floor((p[mask, :2] - lo) / CELL_M).astype(int)
+        ok = (ij >= 0).all(axis=1) & (ij < n).all(axis=1)
+        g = np.zeros((n, n), dtype=bool)
+        g[ij[ok, 0], ij[ok, 1]] = True
+        return g, ij
+
+    occ, ij_low = grid(low)
+    feet, _ = grid(tall)
+    for _ in range(2):                       # keep 10 cm clear of anything taller
+        f = feet.copy()
+        f[1:] |= feet[:-1]
+        f[:-1] |= feet[1:]
+        f[:, 1:] |= f[:, :-1].copy()
+        f[:, :-1] |= f[:, 1:].copy()
+        feet = f
+    occ &= ~feet
+    labels, count = components(occ, diagonal=True)
+    heights = p[low, 2]
+    lab_of_point = np.full(len(ij_low), -1)
+    ok = (ij_low >= 0).all(axis=1) & (ij_low < n).all(axis=1)
+    lab_of_point[ok] = labels[ij_low[ok, 0], ij_low[ok, 1]]
+    out = []
+    for k in range(count):
+        cells = np.argwhere(labels == k)
+        if len(cells) < 4:
+            continue
+        xy = (cells + 0.5) * CELL_M + lo
+        c = xy.mean(axis=0)
+        _, vecs = np.linalg.eigh((xy - c).T @ (xy - c))
+        u = vecs[:, 1]
+        along = (xy - c) @ u
+        across = (xy - c) @ vecs[:, 0]
+        length, width = float(np.ptp(along)) + CELL_M, float(np.ptp(across)) + CELL_M
+        if width > MAX_WIDTH_M or length < MIN_PIECE_M:
+            continue
+        h = heights[lab_of_point == k]
+        out.append((c + u * (along.max() + along.min()) / 2, u, length / 2,
+                    float(np.median(h)) if len(h) else LOW_BAND[0]))
+    return out
+
+
+def detect_cables(a: Analysis, cfg: AnalysisConfig) -> None:
+    """Add cables as low obstacles to ``a.context['object_hazards']``."""
+    pieces = _pieces(a)
+    used = [False] * len(pieces)
+    cables = []
+    for i, (c, u, half, h) in enumerate(pieces):
+        if used[i]:
+            continue
+        used[i] = True
+        members = [(c, u, half, h)]
+        for j in range(i + 1, len(pieces)):
+            c2, u2, half2, h2 = pieces[j]
+            if used[j]:
+                continue
+            aligned = abs(float(u @ u2)) >= np.cos(np.radians(ALIGN_DEG))
+            offset = abs(float((c2 - c) @ np.array([-u[1], u[0]])))
+            if aligned and offset <= ALIGN_OFFSET_M:
+                used[j] = True
+                members.append((c2, u2, half2, h2))
+        ends = np.concatenate([[m[0] - m[1] * m[2], m[0] + m[1] * m[2]] for m in members])
+        s = (ends - c) @ u
+        a0, b0 = c + u * s.min(), c + u * s.max()
+        if float(np.hypot(*(b0 - a0))) >= MIN_CABLE_M:
+            cables.append((a0, b0, float(np.median([m[3] for m in members]))))
+    hazards = a.context.setdefault("object_hazards", [])
+    for a0, b0, h in cables:
+        u = (b0 - a0) / np.linalg.norm(b0 - a0)
+        n = np.array([-u[1], u[0]]) * 0.04
+        poly = np.array([a0 - n, b0 - n, b0 + n, a0 + n])
+        hazards.append(("low_obstacle", poly, round(h, 3), {"object_class": "cable"}, None))
