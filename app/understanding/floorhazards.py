@@ -24,6 +24,7 @@ RISE_RANGE = (0.08, 0.25)   # a stair riser
 MAX_STEP_UP_M = 0.32        # a platform higher than this is furniture, not a step
 MIN_RAISED_AREA_M2 = 0.45
 RAISED_BAND_M = 1.0         # returns up to this height describe a raised surface
+DEEP_M = 0.3                # a surface this far below counts even where its edge is hidden
 MERGE_CELLS = 5             # lower cells this close belong to one hazard
 FLAT_SD_M = 0.03            # a cell whose returns spread less than this is a level surface
 CEILING_FREE_M = 1.8        # returns above this height do not hide a drop (the ceiling)
@@ -74,17 +75,23 @@ def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
 
 
 def _stairs(lv: list[float]) -> tuple[int, float] | None:
-    """Steps and rise when the levels (ordered away from the floor) form a flight."""
+    """Steps and rise when the levels (ordered away from the floor) form a flight.
+
+    A level may be hidden behind the tread in front of it, so the rises between the levels
+    seen must be whole multiples (within a fifth) of one rise in ``RISE_RANGE``.
+    """
     if len(lv) < 2:
         return None
     rises = np.abs(np.diff(np.r_[0.0, lv]))
-    inner = rises[1:]               # the first riser may be partly hidden: judge by the rest
-    if not np.all((inner >= RISE_RANGE[0]) & (inner <= RISE_RANGE[1])):
+    single = rises[(rises >= RISE_RANGE[0]) & (rises <= RISE_RANGE[1])]
+    if len(single) == 0:
         return None
-    if inner.max() > 1.5 * inner.min():
+    rise = float(np.median(single))
+    ratio = rises / rise
+    inner = ratio[1:]               # the first riser may be partly hidden: judge by the rest
+    if np.any(np.abs(inner - np.round(inner)) > 0.2) or np.any(np.round(inner) < 1):
         return None
-    rise = float(np.median(inner))
-    if not RISE_RANGE[0] * 0.5 <= rises[0] <= RISE_RANGE[1] * 1.6:
+    if not 0.5 <= ratio[0] <= 1.6:
         return None
     return int(round(abs(lv[-1]) / rise)), rise
 
@@ -168,14 +175,17 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     labels, count = components(_grow(lower, MERGE_CELLS) & ~walkable, diagonal=True)
     for k in range(count):
         region = (labels == k) & lower
-        if region.sum() < 3 or not _touching(_grow(region, MERGE_CELLS), walkable):
+        if region.sum() < 3:
             continue
+        touches = _touching(_grow(region, MERGE_CELLS), walkable)
         idx = np.flatnonzero(region.ravel())
         use = idx[sd_below[idx] < FLAT_SD_M]          # horizontal surfaces only, no faces
         if len(use) < 2:
             continue
         lv = sorted(levels(med_below[use], n_below[use].astype(float)), reverse=True)
         if not lv or abs(lv[0]) < MIN_STEP_M:
+            continue
+        if not touches and (abs(lv[-1]) < DEEP_M or region.sum() < 10):
             continue
         cells = np.concatenate([np.argwhere(region), _edge_cells(region, walkable, spec)])
         st = _stairs(lv)
@@ -195,9 +205,10 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~_on_walls(a, cfg)
     med_up, n_up = _medians(flat[band], h[band], size)
     raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
-    labels, count = components(raised, diagonal=False)
+    raised_top = np.full(spec.shape, np.nan)
+    labels, count = components(_grow(raised, 1), diagonal=False)   # bridge one-cell gaps
     for k in range(count):
-        region = labels == k
+        region = (labels == k) & raised
         area = region.sum() * res * res
         if area < MIN_RAISED_AREA_M2:
             continue
@@ -211,20 +222,24 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         if st is not None:
             _, rise = st
             # treads above the scanner show only their risers: count to the flight's top
-            top = float(np.percentile(med_up[idx], 97))
-            steps = max(len(lv), int(round(top / rise + 0.5)))
+            in_region = band & region.ravel()[np.where(inside, flat, 0)]
+            top = float(np.percentile(h[in_region], 99)) if in_region.any() else lv[-1]
+            steps = max(len(lv), int(round(top / rise)))
             found.append(FloorHazard("stairs_up", cells, steps * rise,
                                      {"steps": steps, "rise": round(rise, 3)}))
             claimed |= region
+            raised_top[region] = steps * rise
         elif len(lv) == 1 and lv[0] <= MAX_STEP_UP_M:
             top = med_up[idx]
             if np.mean(np.abs(top - lv[0]) < 0.05) >= 0.8:
                 found.append(FloorHazard("step_up", cells, lv[0], {}))
                 claimed |= region
+                raised_top[region] = lv[0]
 
     found += _possible_drops(a, cfg, claimed, flat, inside)
     a.context["floor_hazards"] = found
     a.context["structure_cells"] = claimed
+    a.context["raised_top"] = raised_top
 
 
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
@@ -258,10 +273,10 @@ def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
     sensor = a.context.get("full_sensor_points")
     if sensor is None:
         return on
-    for k, role in enumerate(a.roles):
-        if role in ("wall", "ceiling"):
-            p = a.planes[k]
-            on |= np.abs(sensor @ p.normal + p.offset) < cfg.ransac_distance_m
+    structural = {w.plane for w in a.walls} | {k for k, r in enumerate(a.roles) if r == "ceiling"}
+    for k in sorted(structural):
+        p = a.planes[k]
+        on |= np.abs(sensor @ p.normal + p.offset) < cfg.ransac_distance_m
     return on
 
 

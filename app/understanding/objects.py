@@ -40,6 +40,8 @@ class Shape:
     seat: bool
     hollow: bool
     round: bool
+    mid_width: float
+    head_ratio: float
 
 
 def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
@@ -73,7 +75,28 @@ def shape_of(pts: np.ndarray) -> Shape:
                  top_share=float(np.mean(z > height - 0.15)),
                  mid_share=float(np.mean((z > 0.15) & (z < max(height - 0.2, 0.2)))),
                  levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2]),
-                 round=_round(pts[:, :2]))
+                 round=_round(pts[z < height - 0.05, :2]), mid_width=_mid_width(pts),
+                 head_ratio=_head_ratio(pts, height))
+
+
+def _head_ratio(pts: np.ndarray, height: float) -> float:
+    """Width of the top 20 cm over the width below it: a head is narrower than shoulders."""
+    def width(sel: np.ndarray) -> float:
+        q = pts[sel, :2]
+        if len(q) < 3:
+            return 0.0
+        return float(np.max(np.percentile(q, 95, axis=0) - np.percentile(q, 5, axis=0)))
+    z = pts[:, 2]
+    body = width((z > height - 0.6) & (z < height - 0.25))
+    return width(z > height - 0.2) / body if body > 0 else 1.0
+
+
+def _mid_width(pts: np.ndarray) -> float:
+    """How wide the object is between 0.3 and 1.1 metres (a lamp's stem, a person's body)."""
+    mid = pts[(pts[:, 2] > 0.3) & (pts[:, 2] < 1.1), :2]
+    if len(mid) < 3:
+        return 0.0
+    return float(np.max(np.percentile(mid, 95, axis=0) - np.percentile(mid, 5, axis=0)))
 
 
 def _hollow(xy: np.ndarray) -> bool:
@@ -105,14 +128,18 @@ def _round(xy: np.ndarray) -> bool:
     return bool(np.sqrt(np.mean(resid ** 2)) < 0.012)
 
 
-def classify(s: Shape) -> tuple[str, float]:
-    """A class and a confidence for a shape, by rules (first match wins)."""
+def classify(s: Shape, planar: bool = False) -> tuple[str, float]:
+    """A class and a confidence for a shape, by rules (first match wins).
+
+    ``planar``: most of its returns lie on a detected plane (furniture's faces, not a body).
+    """
     L, W, H = s.length, s.width, s.height
     if H >= 1.9 and L <= 0.3:
         return "pole", 0.8
-    if 1.1 <= H <= 2.0 and L <= 0.6 and s.top_share >= 0.35 and s.mid_share <= 0.3:
+    if 1.1 <= H <= 2.0 and L <= 0.6 and s.mid_width <= 0.12:
         return "lamp", 0.7
-    if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow:
+    if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
+            and s.head_ratio < 0.75:
         return "person", 0.7
     if H >= 1.0 and L >= 0.35:
         if s.levels >= 3 or s.hollow:
@@ -156,11 +183,21 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         s = pts[:, :2] @ w.direction
         keep &= ~((np.abs(d) < WALL_CLEAR_M) & (s > w.s0 - 0.1) & (s < w.s1 + 0.1))
         keep &= ~((d < -WALL_CLEAR_M) & (s > w.s0) & (s < w.s1))     # beyond the wall
-    structure = a.context.get("structure_cells")
-    if structure is not None:
+    top = a.context.get("raised_top")
+    if top is not None and np.isfinite(top).any():
+        # stairs and platforms are structure up to their top (their risers included), not
+        # what stands on them
+        known = np.isfinite(top)
+        grown = _grow_cells(known, 2)
+        filled = np.where(known, top, 0.0)
+        for _ in range(2):
+            nb = np.maximum.reduce([np.roll(filled, sh, ax) for ax in (0, 1) for sh in (1, -1)])
+            filled = np.where(grown & (filled == 0), nb, filled)
         flat, inside = a.grid.spec.cells(pts[:, :2])
-        keep &= ~(inside & structure.ravel()[np.where(inside, flat, 0)])
+        cell = np.where(inside, flat, 0)
+        keep &= ~(inside & grown.ravel()[cell] & (pts[:, 2] <= filled.ravel()[cell] + 0.15))
     obj = pts[keep]
+    obj_plane = a.plane_of[keep]
     items: list[dict[str, Any]] = []
     hazards: list[tuple] = []
     if len(obj) >= MIN_POINTS:
@@ -176,13 +213,15 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         order = np.argsort(point_label, kind="stable")
         bounds = np.searchsorted(point_label[order], np.arange(count + 1))
         for k in range(count):
-            members = obj[order[bounds[k]:bounds[k + 1]]]
+            sel = order[bounds[k]:bounds[k + 1]]
+            members = obj[sel]
             if len(members) < MIN_POINTS:
                 continue
             shape = shape_of(members)
             if _door_leaf(shape, members, a):
                 continue
-            item, hz = _object_item(members, shape)
+            planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
+            item, hz = _object_item(members, shape, planar)
             if item is not None:
                 items.append(item)
                 hazards += hz
@@ -193,8 +232,21 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     a.context["object_hazards"] = hazards
 
 
-MERGE_GAP_CELLS = 2          # clusters this close (10 cm) ...
-MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a shadow split it)
+def _grow_cells(mask: np.ndarray, n: int) -> np.ndarray:
+    out = mask.copy()
+    for _ in range(n):
+        g = out.copy()
+        g[1:] |= out[:-1]
+        g[:-1] |= out[1:]
+        g[:, 1:] |= g[:, :-1].copy()
+        g[:, :-1] |= g[:, 1:].copy()
+        out = g
+    return out
+
+
+MERGE_GAP_CELLS = 2          # clusters this close (10 cm; 25 cm when tall) ...
+MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a shadow split it);
+                             # clusters that touch (5 cm) always are
 
 
 def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
@@ -220,7 +272,9 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
         for j in range(i + 1, count):
             gap = max(boxes[j, 0] - boxes[i, 2], boxes[i, 0] - boxes[j, 2],
                       boxes[j, 1] - boxes[i, 3], boxes[i, 1] - boxes[j, 3])
-            if gap <= MERGE_GAP_CELLS and abs(heights[i] - heights[j]) <= MERGE_HEIGHT_M:
+            alike = abs(heights[i] - heights[j]) <= MERGE_HEIGHT_M
+            tall = min(heights[i], heights[j]) >= 1.2
+            if gap <= 1 or (alike and gap <= MERGE_GAP_CELLS) or (alike and tall and gap <= 5):
                 parent[root(j)] = root(i)
     roots = np.array([root(k) for k in range(count)])
     _, dense = np.unique(roots, return_inverse=True)
@@ -236,10 +290,11 @@ def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
     return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < 0.2 for w in a.walls)
 
 
-def _object_item(members: np.ndarray, s: Shape) -> tuple[dict[str, Any] | None, list[tuple]]:
+def _object_item(members: np.ndarray, s: Shape,
+                 planar: bool = False) -> tuple[dict[str, Any] | None, list[tuple]]:
     if s.height < 0.1 or (s.length < 0.08 and s.height < 0.3):
         return None, []                             # a speck: noise, not a thing
-    cls, conf = classify(s)
+    cls, conf = classify(s, planar)
     centre, length, width, yaw = _rectangle(members[:, :2])
     corners = _corners(centre, length, width, yaw)
     near = nearest_in_polygon(corners)
