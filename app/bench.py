@@ -62,13 +62,15 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
     from app.analysis.pipeline import analyze
 
     cloud = _cloud(config, scene, points)
-    analyze(cloud, config.analysis, source={"kind": "scene", "name": scene})   # warm-up
+    source = {"kind": "scene", "name": scene}
+    analyze(cloud, config.analysis, source=source)   # warm-up
     per_step: dict[str, list[float]] = {}
+    engine: list[float] = []
     peaks = []
     for _ in range(runs):
         tracemalloc.start()
         t0 = time.perf_counter()
-        model = analyze(cloud, config.analysis, source={"kind": "scene", "name": scene}).model
+        model = analyze(cloud, config.analysis, source=source).model
         wall_ms = (time.perf_counter() - t0) * 1000.0
         peaks.append(tracemalloc.get_traced_memory()[1])
         tracemalloc.stop()
@@ -76,10 +78,14 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
             if not k.startswith("plane_"):
                 per_step.setdefault(k, []).append(v)
         per_step.setdefault("wall_clock", []).append(wall_ms)
+        # the paper's pipeline alone (no scene understanding), the figure of its Table 1
+        engine.append(analyze(cloud, config.analysis, source=source,
+                              detectors=()).model["timings_ms"]["total"])
     medians = {k: round(statistics.median(v), 2) for k, v in per_step.items()}
     total = medians["total"]
     return {"points": int(len(cloud)), "downsampled": model["stats"]["downsampled_points"],
             "planes": model["stats"]["planes"], "runs": runs, "median_ms": medians,
+            "engine_median_ms": round(statistics.median(engine), 2),
             "points_per_second": round(len(cloud) / (total / 1000.0)),
             "peak_traced_mb": round(max(peaks) / 2**20, 1)}
 
@@ -116,7 +122,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
         steps = ", ".join(f"{k} {v:.1f}" for k, v in m.items()
                           if k not in ("total", "wall_clock"))
         print(f"{r['points']:,} points ({r['downsampled']:,} after downsampling, "
-              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds; {steps}; "
+              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds (the paper's "
+              f"pipeline alone {r['engine_median_ms']:.1f}); {steps}; "
               f"{r['points_per_second']:,} points a second; peak traced memory "
               f"{r['peak_traced_mb']} megabytes")
     if speech:

@@ -12,7 +12,7 @@ import numpy as np
 
 from app.analysis.pipeline import Analysis
 from app.config import AnalysisConfig
-from app.understanding.regions import components
+from app.understanding.regions import components, grow
 
 CELL_M = 0.05
 LOW_BAND = (0.01, 0.05)
@@ -45,14 +45,7 @@ def _pieces(a: Analysis) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
 
     occ, ij_low = grid(low)
     feet, _ = grid(tall)
-    for _ in range(2):                       # keep 10 cm clear of anything taller
-        f = feet.copy()
-        f[1:] |= feet[:-1]
-        f[:-1] |= feet[1:]
-        f[:, 1:] |= f[:, :-1].copy()
-        f[:, :-1] |= f[:, 1:].copy()
-        feet = f
-    occ &= ~feet
+    occ &= ~grow(feet, 2)                    # keep 10 cm clear of anything taller
     labels, count = components(occ, diagonal=True)
     heights = p[low, 2]
     lab_of_point = np.full(len(ij_low), -1)

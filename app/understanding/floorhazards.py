@@ -17,7 +17,7 @@ import numpy as np
 from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.pipeline import Analysis
 from app.config import AnalysisConfig
-from app.understanding.regions import cell_outline, cell_stats, components, zbuffer
+from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
 
 MIN_STEP_M = 0.045          # a level change smaller than this is no step
 RISE_RANGE = (0.08, 0.25)   # a stair riser
@@ -96,19 +96,6 @@ def _stairs(lv: list[float]) -> tuple[int, float] | None:
     return int(round(abs(lv[-1]) / rise)), rise
 
 
-def _grow(mask: np.ndarray, n: int) -> np.ndarray:
-    """The mask dilated by ``n`` cells (a square neighbourhood)."""
-    out = mask.copy()
-    for _ in range(n):
-        g = out.copy()
-        g[1:, :] |= out[:-1, :]
-        g[:-1, :] |= out[1:, :]
-        g[:, 1:] |= g[:, :-1].copy()
-        g[:, :-1] |= g[:, 1:].copy()
-        out = g
-    return out
-
-
 def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec) -> np.ndarray:
     """The unknown cells between the user's floor and a lower region: where the floor ends.
 
@@ -141,12 +128,7 @@ def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec) -> np.ndarray:
 
 def _touching(region: np.ndarray, target: np.ndarray) -> bool:
     """Whether a region of cells touches (8-neighbours) any target cell."""
-    grown = region.copy()
-    grown[1:, :] |= region[:-1, :]
-    grown[:-1, :] |= region[1:, :]
-    grown[:, 1:] |= grown[:, :-1].copy()
-    grown[:, :-1] |= grown[:, 1:].copy()
-    return bool((grown & target).any())
+    return bool((grow(region, 1) & target).any())
 
 
 def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
@@ -172,12 +154,12 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     floor_n = grid.floor.ravel()
     lower = ((n_below >= 2) & (n_below > floor_n)).reshape(spec.shape) & ~claimed
     walkable = grid.cells == WALKABLE
-    labels, count = components(_grow(lower, MERGE_CELLS) & ~walkable, diagonal=True)
+    labels, count = components(grow(lower, MERGE_CELLS) & ~walkable, diagonal=True)
     for k in range(count):
         region = (labels == k) & lower
         if region.sum() < 3:
             continue
-        touches = _touching(_grow(region, MERGE_CELLS), walkable)
+        touches = _touching(grow(region, MERGE_CELLS), walkable)
         idx = np.flatnonzero(region.ravel())
         use = idx[sd_below[idx] < FLAT_SD_M]          # horizontal surfaces only, no faces
         if len(use) < 2:
@@ -206,7 +188,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     med_up, n_up = _medians(flat[band], h[band], size)
     raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
     raised_top = np.full(spec.shape, np.nan)
-    labels, count = components(_grow(raised, 1), diagonal=False)   # bridge one-cell gaps
+    labels, count = components(grow(raised, 1), diagonal=False)   # bridge one-cell gaps
     for k in range(count):
         region = (labels == k) & raised
         area = region.sum() * res * res
@@ -254,7 +236,7 @@ def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[Floor
     for h in sorted(lower, key=lambda h: -len(h.cells)):
         mask = np.zeros(shape, dtype=bool)
         mask[h.cells[:, 0], h.cells[:, 1]] = True
-        near = _grow(mask, 10)
+        near = grow(mask, 10)
         for m in merged:
             if near[m.cells[:, 0], m.cells[:, 1]].any():
                 m.cells = np.unique(np.concatenate([m.cells, h.cells]), axis=0)
@@ -343,7 +325,7 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         r = np.clip(np.round(rows + uy * k).astype(int), 0, spec.shape[0] - 1)
         c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
         empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
-    edge = walk & empty_all & ~_grow(claimed, 2 * MERGE_CELLS)
+    edge = walk & empty_all & ~grow(claimed, 2 * MERGE_CELLS)
     zbuf = zbuffer(a)
     labels, count = components(edge, diagonal=True)
     out = []

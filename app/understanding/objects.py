@@ -17,7 +17,7 @@ import numpy as np
 from app.analysis.geometry2d import nearest_in_polygon, placed
 from app.analysis.pipeline import Analysis
 from app.config import AnalysisConfig
-from app.understanding.regions import components
+from app.understanding.regions import components, grow
 
 CELL_M = 0.05
 MIN_POINTS = 12
@@ -188,7 +188,7 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         # stairs and platforms are structure up to their top (their risers included), not
         # what stands on them
         known = np.isfinite(top)
-        grown = _grow_cells(known, 2)
+        grown = grow(known, 2)
         filled = np.where(known, top, 0.0)
         for _ in range(2):
             nb = np.maximum.reduce([np.roll(filled, sh, ax) for ax in (0, 1) for sh in (1, -1)])
@@ -230,18 +230,6 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         it["id"] = f"object-{k}"
     a.model["objects"] = items
     a.context["object_hazards"] = hazards
-
-
-def _grow_cells(mask: np.ndarray, n: int) -> np.ndarray:
-    out = mask.copy()
-    for _ in range(n):
-        g = out.copy()
-        g[1:] |= out[:-1]
-        g[:-1] |= out[1:]
-        g[:, 1:] |= g[:, :-1].copy()
-        g[:, :-1] |= g[:, 1:].copy()
-        out = g
-    return out
 
 
 MERGE_GAP_CELLS = 2          # clusters this close (10 cm; 25 cm when tall) ...

@@ -44,6 +44,19 @@ def components(mask: np.ndarray, diagonal: bool = False) -> tuple[np.ndarray, in
     return out, len(roots)
 
 
+def grow(mask: np.ndarray, n: int = 1) -> np.ndarray:
+    """The boolean grid dilated by ``n`` cells (a square neighbourhood)."""
+    out = mask.copy()
+    for _ in range(n):
+        g = out.copy()
+        g[1:, :] |= out[:-1, :]
+        g[:-1, :] |= out[1:, :]
+        g[:, 1:] |= g[:, :-1].copy()
+        g[:, :-1] |= g[:, 1:].copy()
+        out = g
+    return out
+
+
 def convex_hull(points: np.ndarray) -> np.ndarray:
     """Convex hull of ``(N, 2)`` points, counter-clockwise (Andrew's monotone chain)."""
     pts = np.unique(np.round(points, 4), axis=0)
