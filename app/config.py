@@ -121,6 +121,10 @@ class ConsoleConfig:
     keys: dict[str, str]
     step_m: float = _rng(0.05, 5)
     turn_deg: float = _rng(1, 180)
+    body_radius_m: float = _rng(0.05, 1)
+    scan_retries: int = _rng(0, 10)
+    rate_step_wpm: int = _rng(1, 100)
+    history_size: int = _rng(1, 100000)
 
 
 @dataclass(frozen=True)
@@ -129,6 +133,28 @@ class TrialConfig:
 
     log_dir: str
     fsync: bool
+
+
+@dataclass(frozen=True)
+class RoutesConfig:
+    """Routes on the floor map to a browsed item (``app/routes``)."""
+
+    clearance_m: float = _rng(0.05, 1)
+    arrive_m: float = _rng(0.2, 2)
+    start_radius_m: float = _rng(0, 3)
+    unknown_penalty: float = _rng(1, 10000)
+    hazard_penalty: float = _rng(1, 100000)
+
+
+@dataclass(frozen=True)
+class HapticsConfig:
+    """The haptic channel (``app/haptics``)."""
+
+    backend: Literal["evdev", "log", "audio", "none"]
+    wav_dir: str
+    tick_s: float = _rng(0.01, 5)
+    cone_deg: float = _rng(1, 90)
+    range_m: float = _rng(0.5, 20)
 
 
 @dataclass(frozen=True)
@@ -141,6 +167,8 @@ class Config:
     speech: SpeechConfig
     console: ConsoleConfig
     trial: TrialConfig
+    routes: RoutesConfig
+    haptics: HapticsConfig
     quiet: bool = False
     debug: bool = False
 

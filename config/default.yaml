@@ -194,3 +194,34 @@ trial:
   log_dir: logs
   # fsync every log line as it is written (crash-safe logs).
   fsync: true
+
+routes:
+  # Clearance kept between the walking body's centre line and the edge of any obstacle cell
+  # of the floor map, metres.
+  clearance_m: 0.3
+  # A route ends at the nearest reachable floor within this many metres of the item (a door
+  # in a wall or a chair cannot be stood on); guidance says "arrived" within it.
+  arrive_m: 0.7
+  # Unknown cells within this many metres of the user (the blind cone under the scanner,
+  # where the user stands) are taken as floor.
+  start_radius_m: 0.9
+  # Cost of one metre through unknown (unseen) floor, in metres of seen floor: a detour up to
+  # this many times longer is taken instead; a route that still crosses unknown floor says so.
+  unknown_penalty: 25.0
+  # Cost of one metre through a hazard cell, in metres of safe floor (as above, and the route
+  # says so).
+  hazard_penalty: 500.0
+
+haptics:
+  # evdev (a Linux force-feedback joystick, needs the python-evdev package), log (record
+  # the cues with their times), audio (a tone: pitch follows the resistance, panned by the
+  # pull), none.
+  backend: log
+  # Folder for the audio backend's WAV files (empty: a temporary folder).
+  wav_dir: ""
+  # Seconds between two haptic cues.
+  tick_s: 0.1
+  # Half-angle, degrees, of the forward cone in which obstacles resist.
+  cone_deg: 20.0
+  # Obstacles farther than this (metres) give no resistance.
+  range_m: 3.0

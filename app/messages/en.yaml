@@ -89,3 +89,158 @@ error:
 # `guidedog voices`.
 voice_line: "{name}: voice {voice}, {rate} words per minute, pitch {pitch}, volume {volume}, word gap {word_gap}, language {language}"
 voice_sample: "This is the {name} voice. Step down, 1 metre, 12 o'clock."
+
+# The accessible console (app/console). `join` joins several lines into one utterance.
+console:
+  join: ". "
+  prompt: "guidedog> "
+  prompt_list: "list {filter}> "
+  source:
+    scene: "Simulated scene: {name}"
+    file: "Cloud file: {name}"
+    scanner: "Scanner on {name}"
+    model: "Scene model: {name}"
+  ready: "Ready. Press {keyname} for help"
+  scanning: Scanning
+  analysing: {one: "Scan taken, {n} point, analysing", other: "Scan taken, {n} points, analysing"}
+  device_retry: "Scanner disconnected, trying again"
+  nothing_selected: Nothing selected yet
+  no_level: "Nothing at level {n}"
+  list_open: {one: "Elements list, {n} item. Type to filter, Escape to leave", other: "Elements list, {n} items. Type to filter, Escape to leave"}
+  list_filter: {one: "Filter {text}: {n} item", other: "Filter {text}: {n} items"}
+  list_none: "No items match {text}"
+  list_empty: The elements list is empty
+  list_closed: Left the elements list
+  quadrant:
+    ahead: Ahead
+    right: Right
+    behind: Behind
+    left: Left
+  around_item: "{quadrant}: {item}"
+  around_empty: "{quadrant}: nothing"
+  ahead_count: {one: "Ahead, {n} thing", other: "Ahead, {n} things"}
+  ahead_none: Nothing ahead
+  nothing_to_repeat: Nothing to repeat
+  history: {one: "History, {n} message", other: "History, {n} messages"}
+  rate: "Speech rate {n} words per minute"
+  help: {one: "Help, {n} key", other: "Help, {n} keys"}
+  key_line: "{keyname}: {action}"
+  learn_on: "Learn mode: press a key to hear what it does"
+  unknown_key: "{keyname}: no action. Press {help} for help"
+  goodbye: Goodbye
+  guide_unavailable: Guidance is not available yet
+  not_walkable: Walking works only in a simulated scene
+  walked_forward: "Forward {distance}"
+  walked_back: "Back {distance}"
+  turned_left: {one: "Turned left {n} degree", other: "Turned left {n} degrees"}
+  turned_right: {one: "Turned right {n} degree", other: "Turned right {n} degrees"}
+  bump: "Bump: {what}"
+  fall: "Fall: {what}"
+  size: "{length} long, {width} wide, {height} high"
+  length: "{distance} long"
+  key:
+    enter: Enter
+    space: space
+    escape: Escape
+    up: up arrow
+    down: down arrow
+    left: left arrow
+    right: right arrow
+    tab: Tab
+    backspace: backspace
+    plus: plus
+    minus: minus
+    question: question mark
+    shift: "Shift {keyname}"
+  action:
+    scan: scan again
+    next_hazard: next hazard
+    previous_hazard: previous hazard
+    next_door: next door
+    previous_door: previous door
+    next_object: next object
+    previous_object: previous object
+    next_wall: next wall
+    previous_wall: previous wall
+    next_window: next window
+    previous_window: previous window
+    level_1: next drop or stairs
+    level_2: next step or ramp
+    level_3: next low obstacle or overhang
+    level_4: next door or window
+    level_5: next wall, by level
+    level_6: next object, by level
+    elements_list: list of everything, type to filter
+    details: details of the current item
+    around_me: around me, one thing in each direction
+    ahead: up to five things ahead, nearest first
+    repeat: repeat the last message
+    history: read back the last messages
+    stop_speech: stop speech
+    faster: faster speech
+    slower: slower speech
+    help: this help
+    learn: learn mode, say what the next key does
+    step_forward: step forward
+    step_back: step back
+    turn_left: turn left
+    turn_right: turn right
+    guide: guide me to the current item
+    quit: quit
+  part:
+    wall: wall
+    door: door
+    window: window
+    stairs: stairs
+    step: step
+    ramp: ramp
+    drop_off: drop-off
+    cable: cable
+    ceiling: ceiling
+    floor: floor
+    chair: chair
+    table: table
+    desk: desk
+    sofa: sofa
+    cupboard: cupboard
+    shelf: shelf
+    bin: bin
+    lamp: lamp
+    person: person
+    pole: pole
+    bench: bench
+    box: box
+    unknown: something
+
+# Route guidance (app/routes): legs with turns and distances, then the item.
+route:
+  join: ". "
+  route_to: "Route to {what}, {distance}"
+  turn:
+    clock: "Turn to {direction}"
+    sides: "Turn {direction}"
+    degrees: "Turn {direction}"
+  then_turn:
+    clock: "then turn to {direction}"
+    sides: "then turn {direction}"
+    degrees: "then turn {direction}"
+  turn_around: Turn around
+  then_turn_around: then turn around
+  walk_first: "Walk {distance}"
+  walk: "walk {distance}"
+  then_walk: "then walk {distance}"
+  then_target: "then {what} at {distance}, {direction}"
+  arrived: "Arrived: {what} at {distance}, {direction}"
+  arrived_plain: Arrived
+  target: the target
+  off_route: Off the route
+  warn_unknown: "Careful: the route crosses unmapped floor"
+  warn_hazard: "Careful: the route crosses a hazard"
+  warn_narrow: "Careful: narrow passage"
+  no_route: No route found
+
+# The haptic channel (app/haptics): said once when the chosen backend cannot work.
+haptics:
+  evdev_missing: "Force feedback needs the python-evdev package; haptic cues are logged instead"
+  no_device: "No force-feedback device found; haptic cues are logged instead"
+  no_aplay: "The aplay program is missing; haptic sound is written to a file only"

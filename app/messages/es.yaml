@@ -77,3 +77,158 @@ error:
 
 voice_line: "{name}: voz {voice}, {rate} palabras por minuto, tono {pitch}, volumen {volume}, pausa entre palabras {word_gap}, idioma {language}"
 voice_sample: "Esta es la voz {name}. Escalón abajo, 1 metro, a las 12."
+
+# La consola accesible (app/console). `join` une varias líneas en un solo enunciado.
+console:
+  join: ". "
+  prompt: "guidedog> "
+  prompt_list: "lista {filter}> "
+  source:
+    scene: "Escena simulada: {name}"
+    file: "Archivo de nube: {name}"
+    scanner: "Escáner en {name}"
+    model: "Modelo de escena: {name}"
+  ready: "Listo. Pulse {keyname} para la ayuda"
+  scanning: Escaneando
+  analysing: {one: "Escaneo hecho, {n} punto, analizando", other: "Escaneo hecho, {n} puntos, analizando"}
+  device_retry: "Escáner desconectado, reintentando"
+  nothing_selected: Nada seleccionado todavía
+  no_level: "Nada en el nivel {n}"
+  list_open: {one: "Lista de elementos, {n} elemento. Escriba para filtrar, Escape para salir", other: "Lista de elementos, {n} elementos. Escriba para filtrar, Escape para salir"}
+  list_filter: {one: "Filtro {text}: {n} elemento", other: "Filtro {text}: {n} elementos"}
+  list_none: "Ningún elemento coincide con {text}"
+  list_empty: La lista de elementos está vacía
+  list_closed: Salió de la lista de elementos
+  quadrant:
+    ahead: Delante
+    right: Derecha
+    behind: Detrás
+    left: Izquierda
+  around_item: "{quadrant}: {item}"
+  around_empty: "{quadrant}: nada"
+  ahead_count: {one: "Delante, {n} cosa", other: "Delante, {n} cosas"}
+  ahead_none: Nada delante
+  nothing_to_repeat: Nada que repetir
+  history: {one: "Historial, {n} mensaje", other: "Historial, {n} mensajes"}
+  rate: "Velocidad de voz {n} palabras por minuto"
+  help: {one: "Ayuda, {n} tecla", other: "Ayuda, {n} teclas"}
+  key_line: "{keyname}: {action}"
+  learn_on: "Modo aprendizaje: pulse una tecla para oír qué hace"
+  unknown_key: "{keyname}: sin acción. Pulse {help} para la ayuda"
+  goodbye: Adiós
+  guide_unavailable: La guía todavía no está disponible
+  not_walkable: Solo se puede caminar en una escena simulada
+  walked_forward: "Adelante {distance}"
+  walked_back: "Atrás {distance}"
+  turned_left: {one: "Giro a la izquierda de {n} grado", other: "Giro a la izquierda de {n} grados"}
+  turned_right: {one: "Giro a la derecha de {n} grado", other: "Giro a la derecha de {n} grados"}
+  bump: "Choque: {what}"
+  fall: "Caída: {what}"
+  size: "{length} de largo, {width} de ancho, {height} de alto"
+  length: "{distance} de largo"
+  key:
+    enter: Intro
+    space: espacio
+    escape: Escape
+    up: flecha arriba
+    down: flecha abajo
+    left: flecha izquierda
+    right: flecha derecha
+    tab: Tabulador
+    backspace: retroceso
+    plus: más
+    minus: menos
+    question: signo de interrogación
+    shift: "Mayúsculas {keyname}"
+  action:
+    scan: escanear de nuevo
+    next_hazard: peligro siguiente
+    previous_hazard: peligro anterior
+    next_door: puerta siguiente
+    previous_door: puerta anterior
+    next_object: objeto siguiente
+    previous_object: objeto anterior
+    next_wall: pared siguiente
+    previous_wall: pared anterior
+    next_window: ventana siguiente
+    previous_window: ventana anterior
+    level_1: siguiente desnivel o escalera
+    level_2: siguiente escalón o rampa
+    level_3: siguiente obstáculo bajo o saliente
+    level_4: siguiente puerta o ventana
+    level_5: pared siguiente, por nivel
+    level_6: objeto siguiente, por nivel
+    elements_list: lista de todo, escriba para filtrar
+    details: detalles del elemento actual
+    around_me: a mi alrededor, una cosa en cada dirección
+    ahead: hasta cinco cosas delante, la más cercana primero
+    repeat: repetir el último mensaje
+    history: leer los últimos mensajes
+    stop_speech: callar
+    faster: voz más rápida
+    slower: voz más lenta
+    help: esta ayuda
+    learn: modo aprendizaje, decir qué hace la siguiente tecla
+    step_forward: un paso adelante
+    step_back: un paso atrás
+    turn_left: girar a la izquierda
+    turn_right: girar a la derecha
+    guide: guiarme al elemento actual
+    quit: salir
+  part:
+    wall: pared
+    door: puerta
+    window: ventana
+    stairs: escalera
+    step: escalón
+    ramp: rampa
+    drop_off: desnivel
+    cable: cable
+    ceiling: techo
+    floor: suelo
+    chair: silla
+    table: mesa
+    desk: escritorio
+    sofa: sofá
+    cupboard: armario
+    shelf: estantería
+    bin: papelera
+    lamp: lámpara
+    person: persona
+    pole: poste
+    bench: banco
+    box: caja
+    unknown: algo
+
+# Guía de ruta (app/routes): tramos con giros y distancias, y luego el elemento.
+route:
+  join: ". "
+  route_to: "Ruta hacia {what}, {distance}"
+  turn:
+    clock: "Gira {direction}"
+    sides: "Gira {direction}"
+    degrees: "Gira {direction}"
+  then_turn:
+    clock: "luego gira {direction}"
+    sides: "luego gira {direction}"
+    degrees: "luego gira {direction}"
+  turn_around: Da la vuelta
+  then_turn_around: luego da la vuelta
+  walk_first: "Camina {distance}"
+  walk: "camina {distance}"
+  then_walk: "luego camina {distance}"
+  then_target: "luego {what} a {distance}, {direction}"
+  arrived: "Has llegado: {what} a {distance}, {direction}"
+  arrived_plain: Has llegado
+  target: el destino
+  off_route: Fuera de la ruta
+  warn_unknown: "Atención: la ruta cruza suelo sin explorar"
+  warn_hazard: "Atención: la ruta cruza un peligro"
+  warn_narrow: "Atención: paso estrecho"
+  no_route: No hay ruta
+
+# El canal háptico (app/haptics): se dice una vez cuando el medio elegido no funciona.
+haptics:
+  evdev_missing: "La respuesta de fuerza necesita el paquete python-evdev; las señales hápticas se registran"
+  no_device: "No hay ningún dispositivo de respuesta de fuerza; las señales hápticas se registran"
+  no_aplay: "Falta el programa aplay; el sonido háptico solo se guarda en un archivo"

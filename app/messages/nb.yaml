@@ -77,3 +77,158 @@ error:
 
 voice_line: "{name}: stemme {voice}, {rate} ord i minuttet, tonehøyde {pitch}, volum {volume}, ordpause {word_gap}, språk {language}"
 voice_sample: "Dette er stemmen {name}. Trinn ned, 1 meter, klokka 12."
+
+# Den tilgjengelige konsollen (app/console). `join` setter flere linjer sammen til én ytring.
+console:
+  join: ". "
+  prompt: "guidedog> "
+  prompt_list: "liste {filter}> "
+  source:
+    scene: "Simulert scene: {name}"
+    file: "Punktskyfil: {name}"
+    scanner: "Skanner på {name}"
+    model: "Scenemodell: {name}"
+  ready: "Klar. Trykk {keyname} for hjelp"
+  scanning: Skanner
+  analysing: {one: "Skanning tatt, {n} punkt, analyserer", other: "Skanning tatt, {n} punkter, analyserer"}
+  device_retry: "Skanneren er koblet fra, prøver igjen"
+  nothing_selected: Ingenting valgt ennå
+  no_level: "Ingenting på nivå {n}"
+  list_open: {one: "Elementliste, {n} element. Skriv for å filtrere, Escape for å gå ut", other: "Elementliste, {n} elementer. Skriv for å filtrere, Escape for å gå ut"}
+  list_filter: {one: "Filter {text}: {n} element", other: "Filter {text}: {n} elementer"}
+  list_none: "Ingen elementer passer med {text}"
+  list_empty: Elementlisten er tom
+  list_closed: Gikk ut av elementlisten
+  quadrant:
+    ahead: Foran
+    right: Til høyre
+    behind: Bak
+    left: Til venstre
+  around_item: "{quadrant}: {item}"
+  around_empty: "{quadrant}: ingenting"
+  ahead_count: {one: "Foran, {n} ting", other: "Foran, {n} ting"}
+  ahead_none: Ingenting foran
+  nothing_to_repeat: Ingenting å gjenta
+  history: {one: "Historikk, {n} melding", other: "Historikk, {n} meldinger"}
+  rate: "Talehastighet {n} ord i minuttet"
+  help: {one: "Hjelp, {n} tast", other: "Hjelp, {n} taster"}
+  key_line: "{keyname}: {action}"
+  learn_on: "Læremodus: trykk en tast for å høre hva den gjør"
+  unknown_key: "{keyname}: ingen handling. Trykk {help} for hjelp"
+  goodbye: Ha det
+  guide_unavailable: Veiledning er ikke tilgjengelig ennå
+  not_walkable: Å gå fungerer bare i en simulert scene
+  walked_forward: "Fram {distance}"
+  walked_back: "Tilbake {distance}"
+  turned_left: {one: "Snudde {n} grad til venstre", other: "Snudde {n} grader til venstre"}
+  turned_right: {one: "Snudde {n} grad til høyre", other: "Snudde {n} grader til høyre"}
+  bump: "Kollisjon: {what}"
+  fall: "Fall: {what}"
+  size: "{length} lang, {width} bred, {height} høy"
+  length: "{distance} lang"
+  key:
+    enter: Enter
+    space: mellomrom
+    escape: Escape
+    up: pil opp
+    down: pil ned
+    left: pil venstre
+    right: pil høyre
+    tab: Tab
+    backspace: tilbake
+    plus: pluss
+    minus: minus
+    question: spørsmålstegn
+    shift: "Skift {keyname}"
+  action:
+    scan: skann på nytt
+    next_hazard: neste fare
+    previous_hazard: forrige fare
+    next_door: neste dør
+    previous_door: forrige dør
+    next_object: neste gjenstand
+    previous_object: forrige gjenstand
+    next_wall: neste vegg
+    previous_wall: forrige vegg
+    next_window: neste vindu
+    previous_window: forrige vindu
+    level_1: neste fallkant eller trapp
+    level_2: neste trinn eller rampe
+    level_3: neste lave hinder eller hinder i hodehøyde
+    level_4: neste dør eller vindu
+    level_5: neste vegg, etter nivå
+    level_6: neste gjenstand, etter nivå
+    elements_list: liste over alt, skriv for å filtrere
+    details: detaljer om det valgte
+    around_me: rundt meg, én ting i hver retning
+    ahead: opptil fem ting foran, nærmeste først
+    repeat: gjenta siste melding
+    history: les opp de siste meldingene
+    stop_speech: stopp talen
+    faster: raskere tale
+    slower: langsommere tale
+    help: denne hjelpen
+    learn: læremodus, si hva neste tast gjør
+    step_forward: ett steg fram
+    step_back: ett steg tilbake
+    turn_left: snu til venstre
+    turn_right: snu til høyre
+    guide: led meg til det valgte
+    quit: avslutt
+  part:
+    wall: vegg
+    door: dør
+    window: vindu
+    stairs: trapp
+    step: trinn
+    ramp: rampe
+    drop_off: fallkant
+    cable: kabel
+    ceiling: tak
+    floor: gulv
+    chair: stol
+    table: bord
+    desk: skrivebord
+    sofa: sofa
+    cupboard: skap
+    shelf: hylle
+    bin: søppelbøtte
+    lamp: lampe
+    person: person
+    pole: stolpe
+    bench: benk
+    box: eske
+    unknown: noe
+
+# Veivisning (app/routes): etapper med svinger og avstander, så elementet.
+route:
+  join: ". "
+  route_to: "Rute til {what}, {distance}"
+  turn:
+    clock: "Snu mot {direction}"
+    sides: "Snu {direction}"
+    degrees: "Snu {direction}"
+  then_turn:
+    clock: "så snu mot {direction}"
+    sides: "så snu {direction}"
+    degrees: "så snu {direction}"
+  turn_around: Snu helt rundt
+  then_turn_around: så snu helt rundt
+  walk_first: "Gå {distance}"
+  walk: "gå {distance}"
+  then_walk: "så gå {distance}"
+  then_target: "så {what} om {distance}, {direction}"
+  arrived: "Framme: {what} om {distance}, {direction}"
+  arrived_plain: Framme
+  target: målet
+  off_route: Utenfor ruten
+  warn_unknown: "Obs: ruten går over ukjent gulv"
+  warn_hazard: "Obs: ruten går over en fare"
+  warn_narrow: "Obs: smal passasje"
+  no_route: Fant ingen rute
+
+# Den haptiske kanalen (app/haptics): sies én gang når den valgte utgangen ikke virker.
+haptics:
+  evdev_missing: "Krafttilbakemelding trenger pakken python-evdev; haptiske signaler logges i stedet"
+  no_device: "Fant ingen enhet med krafttilbakemelding; haptiske signaler logges i stedet"
+  no_aplay: "Programmet aplay mangler; haptisk lyd skrives bare til en fil"

@@ -1,0 +1,134 @@
+"""The one output channel of the console: every message is a printed line and an utterance.
+
+:class:`Announcer` keeps the order: a message is printed (unless the mode is speech-only) and
+handed to the speaker (unless the mode is screen-reader, where the user's own screen reader
+speaks the printed line) under one lock, and recorded in a bounded history for ``r`` (repeat)
+and ``R`` (read back).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+from app.speech import Priority, Speaker
+
+Mode = Literal["self-voicing", "screen-reader", "speech-only"]
+MODES: tuple[Mode, ...] = ("self-voicing", "screen-reader", "speech-only")
+Printer = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class Announcement:
+    """One message as it was announced.
+
+    Attributes:
+        text: the line (several lines are joined for speech, kept apart in ``lines``).
+        priority: the speech priority it was given.
+        t: the announcer's clock when it was announced.
+        lines: the printed lines (one, unless it came from :meth:`Announcer.announce_lines`).
+    """
+
+    text: str
+    priority: str
+    t: float
+    lines: tuple[str, ...]
+
+
+def print_line(line: str) -> None:
+    """The default printer: one line on the current ``sys.stdout``, flushed.
+
+    Looked up at call time, so a prompt_toolkit ``patch_stdout`` proxy puts the line above the
+    prompt.
+    """
+    print(line, flush=True)
+
+
+class Announcer:
+    """Prints, speaks and remembers each message, in order.
+
+    Args:
+        speaker: the speech queue (None: nothing is spoken).
+        mode: ``self-voicing`` (print and speak), ``screen-reader`` (print only) or
+            ``speech-only`` (speak only).
+        printer: writes one line (default :func:`print_line`).
+        join: joins several lines into one utterance (from the catalogue).
+        history_size: how many messages the history keeps.
+        force_print: print even in speech-only mode (the speech backend is text only).
+        clock: seconds, for the history.
+    """
+
+    def __init__(self, speaker: Speaker | None, mode: Mode = "self-voicing", *,
+                 printer: Printer | None = None, join: str = ". ", history_size: int = 200,
+                 force_print: bool = False,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode {mode!r}: expected one of " + ", ".join(MODES))
+        self.speaker = speaker
+        self.mode = mode
+        self._printer = printer or print_line
+        self._join = join
+        self._print = mode != "speech-only" or force_print
+        self._speak = mode != "screen-reader" and speaker is not None
+        self._clock = clock
+        self._lock = threading.RLock()
+        self.history: deque[Announcement] = deque(maxlen=history_size)
+
+    def announce(self, text: str, priority: Priority = "info", *,
+                 remember: bool = True) -> Announcement:
+        """Print and say one line.
+
+        Args:
+            text: the message, already phrased (from the catalogue).
+            priority: the speech priority (``urgent`` for hazards, ``browse`` for keys ...).
+            remember: keep it in the history (False for repeats and read-backs).
+
+        Returns:
+            The announcement.
+        """
+        return self.announce_lines([text], priority, remember=remember)
+
+    def announce_lines(self, lines: Sequence[str], priority: Priority = "browse", *,
+                       remember: bool = True) -> Announcement:
+        """Print several lines, each its own line, and say them as one utterance.
+
+        One utterance, so that a later line cannot replace an earlier one in the speech queue
+        (browse messages replace each other) and Escape stops them all.
+
+        Args:
+            lines: the lines, in reading order.
+            priority: the speech priority.
+            remember: keep it in the history.
+
+        Returns:
+            The announcement.
+        """
+        lines = tuple(line for line in lines if line)
+        text = self._join.join(line.rstrip(".") for line in lines) if len(lines) > 1 else (
+            lines[0] if lines else "")
+        item = Announcement(text, priority, self._clock(), lines)
+        with self._lock:
+            if self._print:
+                for line in lines:
+                    self._printer(line)
+            if self._speak and text:
+                assert self.speaker is not None
+                self.speaker.say(text, priority)
+            if remember and text:
+                self.history.append(item)
+        return item
+
+    @property
+    def last(self) -> Announcement | None:
+        """The last message remembered, or None."""
+        with self._lock:
+            return self.history[-1] if self.history else None
+
+    def stop(self) -> None:
+        """Stop speaking now and drop what is queued (Escape)."""
+        if self.speaker is not None:
+            self.speaker.stop()

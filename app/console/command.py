@@ -1,0 +1,78 @@
+"""``guidedog browse [SOURCE]`` (and bare ``guidedog``): the accessible console."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from collections.abc import Mapping
+from typing import Any
+
+from app import __version__
+from app.config import Config
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    """Add the ``browse`` subcommand."""
+    p = sub.add_parser(
+        "browse", parents=[common], help="the accessible console: hear and browse a scan",
+        description="Scan (a simulated scene, a cloud file or the scanner), say the hazards "
+                    "first, then browse everything by keys like a web page with a screen "
+                    "reader. Press ? for the keys, q to quit.",
+        epilog="examples: guidedog browse; guidedog browse scenes/stairwell_down.yaml "
+               "--speech text; guidedog browse scanner --mode screen-reader")
+    p.add_argument("source", metavar="SOURCE", nargs="?",
+                   help="a scene file (simulated), a cloud file (.ply .pcd .xyz .npy) or "
+                        "'scanner' (default: the configured default scene)")
+    p.add_argument("--mode", choices=["self-voicing", "screen-reader", "speech-only"],
+                   default=None, help="self-voicing: speech and text; screen-reader: text "
+                                      "only; speech-only: no text (default: console.mode)")
+    p.add_argument("--log", metavar="FILE", default=None,
+                   help="append every event of the session to FILE as JSON lines")
+    p.set_defaults(func=run)
+
+
+def _plain_config(value: Any) -> Any:
+    """The merged configuration as plain JSON-ready values (for ``session_start``)."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain_config(getattr(value, f.name))
+                for f in dataclasses.fields(value)}
+    if isinstance(value, Mapping):
+        return {str(k): _plain_config(v) for k, v in value.items()}
+    if isinstance(value, tuple | list):
+        return [_plain_config(v) for v in value]
+    return value
+
+
+def run(config: Config, args: argparse.Namespace) -> int:
+    """Run the console until the user quits.
+
+    Returns:
+        0.
+    """
+    from app.console.app import ConsoleApp
+    from app.console.events import JsonlEventLog
+    from app.console.session import build_session
+    from app.sources import default_source
+
+    if getattr(args, "mode", None):
+        config = dataclasses.replace(
+            config, console=dataclasses.replace(config.console, mode=args.mode))
+    source = args.source or default_source(config)
+    sink = JsonlEventLog(args.log, fsync=config.trial.fsync) if args.log else None
+    try:
+        session = build_session(config, source, on_event=sink)
+        if sink is not None:
+            sink("session_start", participant=None, source=source,
+                 voice=config.speech.voice, config=_plain_config(config), version=__version__)
+        if not sys.stdin.isatty():
+            # No terminal to read keys from: scan, say it, and end.
+            session.start()
+            session.close("no terminal")
+            return 0
+        reason = ConsoleApp(session).run()
+        session.close(reason)
+    finally:
+        if sink is not None:
+            sink.close()
+    return 0

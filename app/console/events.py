@@ -1,0 +1,109 @@
+"""The console's event sink: trial-log events (``trial-log.md``) as they happen.
+
+The console calls ``on_event(type, **fields)``; :class:`JsonlEventLog` is a minimal sink that
+appends each event as one JSON line, flushed and fsync'd, so a session killed at any moment
+keeps every event before that moment. :func:`speech_listener` turns the speaker's
+:class:`~app.speech.SpeechEvent` into ``speech`` and ``speech_end`` events.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import os
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from pathlib import Path
+from typing import IO, Any, Protocol
+
+from app.speech import SpeechEvent
+
+
+class EventSink(Protocol):
+    """Receives one trial-log event: its type and its fields."""
+
+    def __call__(self, type: str, /, **fields: Any) -> None:
+        """Record the event."""
+        ...
+
+
+def speech_listener(sink: Callable[..., None]) -> Callable[[SpeechEvent], None]:
+    """A speaker listener that forwards starts and ends to ``sink``.
+
+    Args:
+        sink: an :class:`EventSink`.
+
+    Returns:
+        The listener for ``make_speaker(..., listener=...)``.
+    """
+    def listen(event: SpeechEvent) -> None:
+        if event.kind == "start":
+            sink("speech", text=event.text, priority=event.priority, interrupted=False)
+        elif event.kind == "end":
+            sink("speech_end", text=event.text, priority=event.priority,
+                 completed=bool(event.completed))
+        elif event.kind == "dropped":
+            sink("speech_dropped", text=event.text, priority=event.priority,
+                 reason=event.reason)
+    return listen
+
+
+def _plain(value: Any) -> Any:
+    """JSON for numpy numbers, tuples and mapping proxies."""
+    if hasattr(value, "item") and callable(value.item):
+        return value.item()
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    if hasattr(value, "items"):
+        return dict(value.items())
+    if isinstance(value, set | frozenset):
+        return sorted(value)
+    return str(value)
+
+
+class JsonlEventLog:
+    """Appends events to a JSON Lines file, one flushed (and fsync'd) line each.
+
+    Every line has ``t`` (seconds since the log opened, monotonic), ``wall`` (ISO 8601 UTC),
+    ``type`` and ``session``, then the event's own fields.
+
+    Args:
+        path: the log file (its folder is created).
+        fsync: fsync every line (``trial.fsync``).
+        session: the session id (default: a random one).
+        clock: monotonic seconds.
+    """
+
+    def __init__(self, path: str | Path, *, fsync: bool = True, session: str | None = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.session = session or uuid.uuid4().hex[:12]
+        self._fsync = fsync
+        self._clock = clock
+        self._t0 = clock()
+        self._lock = threading.Lock()
+        self._fh: IO[str] | None = self.path.open("a", encoding="utf-8")
+
+    def __call__(self, type: str, /, **fields: Any) -> None:
+        """Write one event (silently ignored once closed)."""
+        record = {"t": round(self._clock() - self._t0, 4),
+                  "wall": dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds"),
+                  "type": type, "session": self.session, **fields}
+        line = json.dumps(record, ensure_ascii=False, default=_plain)
+        with self._lock:
+            if self._fh is None:
+                return
+            self._fh.write(line + "\n")
+            self._fh.flush()
+            if self._fsync:
+                os.fsync(self._fh.fileno())
+
+    def close(self) -> None:
+        """Close the file; later events are dropped."""
+        with self._lock:
+            if self._fh is not None:
+                self._fh.close()
+                self._fh = None

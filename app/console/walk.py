@@ -1,0 +1,181 @@
+"""Walking in a simulated scene: the user's pose, steps, turns, collisions and falls.
+
+The user carries the scanner; a step moves the scanner's pose in the scene, and the scene is
+then rescanned from there. Before a step, horizontal rays are cast from the user's body in the
+walking direction at a few heights (ankle to head) and a body's width apart: anything nearer
+than the step plus the body radius is a collision and the step does not happen. A step whose
+new floor is more than :data:`FALL_DROP_M` lower (or that enters a stairs-down or drop-off
+region) is a fall: it is reported and the user stays where they were, so a trial can go on.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from app.scan.lines import Cloud
+from app.sim.meshes import surface_height
+from app.sim.scene import FloorFeature
+from app.sim.simulator import Simulator, pose_matrix
+
+RAY_HEIGHTS_M = (0.1, 0.5, 1.0, 1.6)
+"""Heights above the user's floor of the collision rays: ankle, knee, hip, head."""
+FALL_DROP_M = 0.1
+"""A floor this much lower under the next step is a fall."""
+FALL_REGIONS = ("stairs_down", "drop_off")
+IGNORED_LABELS = ("floor", "ceiling")
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one step or turn did.
+
+    Attributes:
+        kind: ``moved``, ``turned``, ``bump`` (something in the way; not moved) or ``fall``
+            (the floor drops away; not moved).
+        what: for a bump, the label of what was hit (``chair``, ``wall`` ...); for a fall,
+            the floor feature (``stairs``, ``drop_off``, ``step``).
+        position: the user's position in the scene after it, metres.
+        heading: the user's heading after it, degrees (counter-clockwise from the scene's x).
+        distance: for a bump, how far away the thing was, metres.
+    """
+
+    kind: Literal["moved", "turned", "bump", "fall"]
+    what: str
+    position: tuple[float, float]
+    heading: float
+    distance: float | None = None
+
+
+class Walker:
+    """The walking user in a simulated scene.
+
+    Args:
+        sim: the scene's simulator (its pose is where the user starts).
+        body_radius_m: the user's body radius for collisions.
+    """
+
+    def __init__(self, sim: Simulator, body_radius_m: float = 0.25) -> None:
+        self._base = sim
+        self.body_radius_m = body_radius_m
+        start = sim.pose
+        self._floor0 = self.floor_height(start.position)
+        self._scanner_height = start.height - self._floor0
+        self.pose = start
+        self.sim = sim
+
+    # -- state -------------------------------------------------------------------------
+
+    @property
+    def position(self) -> tuple[float, float]:
+        """The user's position in the scene, metres."""
+        return (float(self.pose.position[0]), float(self.pose.position[1]))
+
+    @property
+    def heading(self) -> float:
+        """The user's heading, degrees counter-clockwise from the scene's x axis."""
+        return float(self.pose.yaw)
+
+    def _set_pose(self, position: tuple[float, float], heading: float) -> None:
+        height = self._scanner_height + self.floor_height(position)
+        self.pose = dataclasses.replace(self.pose, position=position, yaw=heading,
+                                        height=height)
+        self.sim = self._base.with_pose(self.pose)
+
+    def to_world(self, point: tuple[float, float] | list[float]) -> tuple[float, float]:
+        """A user-frame floor point (x ahead, y left) as scene coordinates."""
+        h = math.radians(self.heading)
+        x, y = float(point[0]), float(point[1])
+        px, py = self.position
+        return (px + x * math.cos(h) - y * math.sin(h), py + x * math.sin(h) + y * math.cos(h))
+
+    # -- floor -------------------------------------------------------------------------
+
+    def _feature_at(self, position: tuple[float, float]) -> FloorFeature | None:
+        x, y = position
+        found = None
+        for f in self._base.scene.floor:
+            if f.region is None:
+                continue
+            x0, y0, x1, y1 = f.region
+            if min(x0, x1) <= x <= max(x0, x1) and min(y0, y1) <= y <= max(y0, y1):
+                found = f  # a later feature lies on top of an earlier one
+        return found
+
+    def floor_height(self, position: tuple[float, float]) -> float:
+        """Height of the floor surface under ``position``, metres (0 on the main floor)."""
+        feature = self._feature_at(position)
+        return float(surface_height(feature, np.array(position[0]), np.array(position[1])))
+
+    # -- moving ------------------------------------------------------------------------
+
+    def obstacle(self, distance: float, forward: bool = True) -> tuple[str, float] | None:
+        """The nearest thing the body would hit walking ``distance`` metres, or None.
+
+        Returns:
+            ``(label, metres)`` of the nearest hit closer than ``distance`` plus the body
+            radius, floor and ceiling excluded.
+        """
+        h = math.radians(self.heading + (0.0 if forward else 180.0))
+        d = np.array([math.cos(h), math.sin(h), 0.0])
+        side = np.array([-d[1], d[0], 0.0])
+        px, py = self.position
+        floor = self.floor_height(self.position)
+        r = self.body_radius_m
+        origins = np.array([[px, py, floor + z] + s * side for z in RAY_HEIGHTS_M
+                            for s in (-r, 0.0, r)])
+        directions = np.repeat(d[None, :], len(origins), axis=0)
+        rot, trans = pose_matrix(self.pose)
+        ranges, part = self.sim.cast((origins - trans) @ rot, directions @ rot)
+        best: tuple[str, float] | None = None
+        for rng, idx in zip(ranges.tolist(), part.tolist(), strict=True):
+            if not math.isfinite(rng) or idx >= len(self.sim.parts):
+                continue
+            label = self.sim.parts[idx].label
+            if label in IGNORED_LABELS or rng > distance + r:
+                continue
+            if best is None or rng < best[1]:
+                best = (label, rng)
+        return best
+
+    def step(self, distance: float) -> StepResult:
+        """Walk ``distance`` metres along the heading (negative: backwards).
+
+        Returns:
+            ``moved``, or ``bump`` / ``fall`` with the user left where they were.
+        """
+        forward = distance >= 0
+        hit = self.obstacle(abs(distance), forward)
+        if hit is not None:
+            return StepResult("bump", hit[0], self.position, self.heading, hit[1])
+        h = math.radians(self.heading)
+        px, py = self.position
+        target = (px + distance * math.cos(h), py + distance * math.sin(h))
+        fall = self._fall(target)
+        if fall is not None:
+            return StepResult("fall", fall, self.position, self.heading)
+        self._set_pose(target, self.heading)
+        return StepResult("moved", "", self.position, self.heading)
+
+    def _fall(self, target: tuple[float, float]) -> str | None:
+        here, there = self._feature_at(self.position), self._feature_at(target)
+        drop = self.floor_height(self.position) - self.floor_height(target)
+        entering = there is not None and there is not here and there.type in FALL_REGIONS
+        if entering or (drop > FALL_DROP_M and (there is None or there.type != "ramp")):
+            kind = there.type if there is not None else (here.type if here else "step")
+            return {"stairs_down": "stairs"}.get(kind, kind)
+        return None
+
+    def turn(self, degrees: float) -> StepResult:
+        """Turn on the spot, ``degrees`` counter-clockwise (to the left)."""
+        heading = (self.heading + degrees + 180.0) % 360.0 - 180.0
+        self._set_pose(self.position, heading)
+        return StepResult("turned", "", self.position, self.heading)
+
+    def scan(self, seed: int = 0) -> Cloud:
+        """The simulated scan from where the user stands now."""
+        return self.sim.scan(seed=seed)

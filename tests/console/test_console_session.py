@@ -1,0 +1,210 @@
+"""The console's logic headless (no terminal), the pure browsing helpers and the event log."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+from prompt_toolkit.key_binding.key_processor import KeyPress
+from prompt_toolkit.keys import Keys
+
+from app.config import ROOT
+from app.console import browse
+from app.console.announcer import Announcer
+from app.console.app import key_name
+from app.console.events import JsonlEventLog
+from app.console.session import ConsoleSession, build_session
+from app.console.surveyors import ModelSurveyor
+from app.phrasing import load_catalogue
+
+SCHEMA = ROOT.parent / "shared" / "contracts" / "scene-model.schema.json"
+
+
+@pytest.fixture
+def session(console_config, make_model):
+    printed: list[str] = []
+    events: list[tuple[str, dict]] = []
+    s = build_session(console_config, surveyor=ModelSurveyor([make_model()], "room"),
+                      printer=printed.append, on_event=lambda t, **f: events.append((t, f)))
+    s.printed, s.events = printed, events  # type: ignore[attr-defined]
+    s.start()
+    yield s
+    s.close("test", wait_s=0)
+
+
+def test_the_hand_made_model_is_valid(make_model):
+    if not SCHEMA.exists():
+        pytest.skip(f"{SCHEMA} is not there")
+    schema = json.loads(SCHEMA.read_text())
+    jsonschema.validate(make_model(), schema)
+    jsonschema.validate(make_model(hazards=False, floor=False), schema)
+
+
+def test_help_names_every_key_of_the_key_map(session: ConsoleSession):
+    session.handle_key("?")
+    lines = session.announcer.last.lines
+    assert lines[0] == f"Help, {len(session.keys)} keys"
+    assert "h: next hazard" in lines and "Shift h: previous hazard" in lines
+    assert "Enter: details of the current item" in lines
+    assert "question mark: this help" in lines and "up arrow: step forward" in lines
+    assert len(lines) == 1 + len(session.keys)
+    assert session.printed[-len(lines):] == list(lines)
+
+
+def test_learn_mode_says_what_a_key_does_without_doing_it(session: ConsoleSession):
+    session.handle_key("k")
+    assert session.announcer.last.text.startswith("Learn mode")
+    session.handle_key("q")
+    assert session.announcer.last.text == "q: quit" and not session.done
+    session.handle_key("h")
+    assert session.announcer.last.text.startswith("Stairs down")
+
+
+def test_repeat_and_history(session: ConsoleSession):
+    session.handle_key("d")
+    session.handle_key("r")
+    assert session.printed[-1] == session.printed[-2] == "Open door, 2 metres, 8 o'clock, 1 of 2"
+    session.handle_key("R")
+    lines = session.printed[-10:]
+    assert any(line.startswith("History,") for line in session.printed)
+    assert "Open door, 2 metres, 8 o'clock, 1 of 2" in lines
+    assert session.announcer.last.text == "Open door, 2 metres, 8 o'clock, 1 of 2"
+
+
+def test_faster_and_slower_change_the_voice(session: ConsoleSession):
+    rate = session.announcer.speaker.voice.rate
+    session.handle_key("+")
+    assert session.announcer.speaker.voice.rate == rate + 25
+    assert session.printed[-1] == f"Speech rate {rate + 25} words per minute"
+    session.handle_key("-")
+    session.handle_key("-")
+    assert session.announcer.speaker.voice.rate == rate - 25
+
+
+def test_around_me_gives_one_thing_a_quadrant(session: ConsoleSession):
+    session.handle_key("space")
+    assert session.announcer.last.lines == (
+        "Ahead: Step up, 1 and a half metres, 2 o'clock",  # a hazard before anything else
+        "Right: Cupboard, 2 and a half metres, 4 o'clock",
+        "Behind: Wall, 2 metres, 6 o'clock",
+        "Left: Open door, 2 metres, 8 o'clock")
+
+
+def test_ahead_lists_up_to_five_things_nearest_first(session: ConsoleSession):
+    session.handle_key("a")
+    lines = session.announcer.last.lines
+    assert lines[0] == "Ahead, 5 things"
+    assert lines[1:] == ("Step up, 1 and a half metres, 2 o'clock, 1 of 5",
+                         "Chair, 1 and a half metres, 11 o'clock, 2 of 5",
+                         "Chair, 1 and a half metres, 12 o'clock, 3 of 5",
+                         "Stairs down, 2 metres, 12 o'clock, 4 steps, 4 of 5",
+                         "Table, 2 and a half metres, 11 o'clock, 5 of 5")
+    assert len(lines) == 6 and all(re.search(r"\d of 5$", line) for line in lines[1:])
+
+
+def test_unknown_keys_and_guide_are_said(session: ConsoleSession):
+    session.handle_key("z")
+    assert session.announcer.last.text == "z: no action. Press question mark for help"
+    session.handle_key("g")
+    assert session.announcer.last.text == "Guidance is not available yet"
+
+
+def test_events_of_a_session(session: ConsoleSession):
+    session.handle_key("h")
+    session.handle_key("q")
+    assert session.done and not session.handle_key("h")
+    session.close("quit", wait_s=1)
+    types = [t for t, _ in session.events]
+    assert types[:2] == ["scan_start", "speech"] or "scan_start" in types
+    assert {"scan_start", "scan_done", "warning", "key", "focus", "speech",
+            "speech_end", "session_end"} <= set(types)
+    assert types[-1] == "session_end"
+    focus = next(f for t, f in session.events if t == "focus")
+    assert focus == {"item": "hazard-1", "kind": "hazard",
+                     "text": "Stairs down, 2 metres, 12 o'clock, 4 steps, 1 of 2"}
+
+
+def test_a_broken_event_sink_does_not_stop_the_console(console_config, make_model):
+    def broken(type_, **fields):
+        raise RuntimeError("disk full")
+
+    s = build_session(console_config, surveyor=ModelSurveyor([make_model()]),
+                      printer=lambda line: None, on_event=broken)
+    s.start()
+    s.handle_key("h")
+    assert s.announcer.last.text.startswith("Stairs down")
+    s.close("test", wait_s=0)
+
+
+def test_the_announcer_prints_speaks_and_remembers_by_mode():
+    said: list[tuple[str, str]] = []
+
+    class FakeSpeaker:
+        def say(self, text, priority="info"):
+            said.append((text, priority))
+
+        def stop(self):
+            said.append(("<stop>", ""))
+
+    printed: list[str] = []
+    a = Announcer(FakeSpeaker(), "self-voicing", printer=printed.append, history_size=2)
+    a.announce("one", "urgent")
+    a.announce_lines(["two.", "three"], "browse")
+    a.announce("again", remember=False)
+    assert printed == ["one", "two.", "three", "again"]
+    assert said == [("one", "urgent"), ("two. three", "browse"), ("again", "info")]
+    assert [h.text for h in a.history] == ["one", "two. three"]
+    printed.clear(), said.clear()
+    Announcer(FakeSpeaker(), "screen-reader", printer=printed.append).announce("x")
+    Announcer(FakeSpeaker(), "speech-only", printer=printed.append).announce("y")
+    assert printed == ["x"] and said == [("y", "info")]
+    with pytest.raises(ValueError):
+        Announcer(None, "loud")  # type: ignore[arg-type]
+
+
+def test_browse_helpers(make_model):
+    model = make_model()
+    assert [i["id"] for i in browse.items_of(model, "hazard")] == ["hazard-1", "hazard-2"]
+    assert len(browse.all_items(model)) == 15
+    assert [i["kind"] for i in browse.level_items(model, 4)] == ["door", "window", "door"]
+    assert browse.quadrant(0) == "ahead" and browse.quadrant(90) == "left"
+    assert browse.quadrant(-100) == "right" and browse.quadrant(180) == "behind"
+    assert browse.step_index(None, 3, False) == 2 and browse.step_index(2, 3, True) == 0
+    assert browse.matches(["Chair", "Table", "chair"], "CH") == [0, 2]
+    assert browse.items_of(None, "wall") == [] and browse.ahead(None) == []
+
+
+def test_key_names_of_prompt_toolkit_presses():
+    assert key_name(KeyPress("h", "h")) == "h"
+    assert key_name(KeyPress("H", "H")) == "H"
+    assert key_name(KeyPress(" ", " ")) == "space"
+    assert key_name(KeyPress(Keys.ControlM, "\r")) == "enter"
+    assert key_name(KeyPress(Keys.Escape, "\x1b")) == "escape"
+    assert key_name(KeyPress(Keys.Up, "\x1b[A")) == "up"
+    assert key_name(KeyPress(Keys.ControlC, "\x03")) == "c-c"
+    assert key_name(KeyPress(Keys.CPRResponse, "\x1b[1;1R")) is None
+
+
+def test_every_default_action_has_words_in_every_catalogue(console_config):
+    for lang in ("en", "es", "nb"):
+        actions = load_catalogue(lang)["console"]["action"]
+        assert set(console_config.console.keys.values()) <= set(actions), lang
+
+
+def test_the_event_log_appends_flushed_json_lines(tmp_path: Path):
+    log = JsonlEventLog(tmp_path / "logs" / "s.jsonl", session="abc")
+    log("key", key="h")
+    log("walk", position=(1.0, 2.0), heading=30.0)
+    # Readable before it is closed: every line is already on disk.
+    lines = (tmp_path / "logs" / "s.jsonl").read_text().splitlines()
+    assert len(lines) == 2
+    first = json.loads(lines[0])
+    assert first["type"] == "key" and first["key"] == "h" and first["session"] == "abc"
+    assert first["t"] >= 0 and first["wall"].endswith("+00:00")
+    assert json.loads(lines[1])["position"] == [1.0, 2.0]
+    log.close()
+    log("key", key="x")  # after closing: dropped, no error
+    assert len((tmp_path / "logs" / "s.jsonl").read_text().splitlines()) == 2
