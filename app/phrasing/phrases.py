@@ -144,6 +144,10 @@ class Phraser:
     def _join(self, parts: Sequence[str]) -> str:
         return self._cat["separator"].join(p for p in parts if p)
 
+    def join(self, parts: Sequence[str]) -> str:
+        """The non-empty parts joined with the catalogue's ``separator`` (", ")."""
+        return self._join(parts)
+
     # -- numbers -----------------------------------------------------------------------
 
     def distance(self, metres: float, units: Units | None = None) -> str:
@@ -293,6 +297,20 @@ class Phraser:
         if "state" in item:
             return "door"
         return "object"
+
+    def label(self, item: Mapping[str, Any]) -> str:
+        """The word for an item alone, without distance or direction: "Open door", "Chair"."""
+        kind = self.kind_of(item)
+        if kind == "hazard":
+            hazard = item.get("type", "")
+            return self.message(f"hazard.{hazard if hazard in HAZARD_TYPES else 'low_obstacle'}")
+        if kind == "object":
+            cls = item.get("class", "unknown")
+            return self.message(f"object.{cls if cls in OBJECT_CLASSES else 'unknown'}")
+        if kind == "door":
+            state = item.get("state", "unknown")
+            return self.message(f"door.{state if state in DOOR_STATES else 'unknown'}")
+        return self.message(kind)
 
     def item(self, item: Mapping[str, Any], index: int | None = None,
              total: int | None = None) -> str:
