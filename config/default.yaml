@@ -187,6 +187,7 @@ console:
     left: turn_left
     right: turn_right
     g: guide
+    G: stop_guidance
     q: quit
 
 trial:

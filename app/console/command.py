@@ -50,6 +50,7 @@ def run(config: Config, args: argparse.Namespace) -> int:
     Returns:
         0.
     """
+    from app.console.announcer import print_line
     from app.console.app import ConsoleApp
     from app.console.events import JsonlEventLog
     from app.console.session import build_session
@@ -60,11 +61,20 @@ def run(config: Config, args: argparse.Namespace) -> int:
             config, console=dataclasses.replace(config.console, mode=args.mode))
     source = args.source or default_source(config)
     sink = JsonlEventLog(args.log, fsync=config.trial.fsync) if args.log else None
+    printer = None
+    if sink is not None:
+        log_sink = sink
+
+        def printer(line: str) -> None:
+            # Every printed line is also logged, in order, so a replay can compare them.
+            print_line(line)
+            log_sink("said", text=line)
     try:
-        session = build_session(config, source, on_event=sink)
+        session = build_session(config, source, on_event=sink, printer=printer)
         if sink is not None:
             sink("session_start", participant=None, source=source,
-                 voice=config.speech.voice, config=_plain_config(config), version=__version__)
+                 voice=config.speech.voice, config=_plain_config(config), version=__version__,
+                 seed=config.analysis.seed)
         if not sys.stdin.isatty():
             # No terminal to read keys from: scan, say it, and end.
             session.start()

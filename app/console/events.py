@@ -63,6 +63,13 @@ def _plain(value: Any) -> Any:
     return str(value)
 
 
+def _ends_torn(path: Path) -> bool:
+    """The file's last byte is not a newline (a line was cut off)."""
+    with path.open("rb") as fh:
+        fh.seek(-1, os.SEEK_END)
+        return fh.read(1) != b"\n"
+
+
 class JsonlEventLog:
     """Appends events to a JSON Lines file, one flushed (and fsync'd) line each.
 
@@ -85,7 +92,13 @@ class JsonlEventLog:
         self._clock = clock
         self._t0 = clock()
         self._lock = threading.Lock()
+        torn = self.path.exists() and self.path.stat().st_size > 0 and _ends_torn(self.path)
         self._fh: IO[str] | None = self.path.open("a", encoding="utf-8")
+        if torn:
+            # A session killed mid-line left a torn last line: end it, so that this
+            # session's first event starts on a line of its own.
+            self._fh.write("\n")
+            self._fh.flush()
 
     def __call__(self, type: str, /, **fields: Any) -> None:
         """Write one event (silently ignored once closed)."""

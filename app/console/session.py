@@ -74,6 +74,21 @@ class _ElementsList:
         self.selected = 0
 
 
+@dataclasses.dataclass
+class _Guidance:
+    """A route being followed: planned on one scan whose user frame starts at ``origin`` with
+    ``heading`` (scene coordinates), the leg reached, and the haptic channel when there is one."""
+
+    route: Any
+    origin: tuple[float, float]
+    heading: float
+    planner: Any
+    leg: int = 0
+    haptics: Any = None
+    field: Any = None
+    last: Any = None
+
+
 class ConsoleSession:
     """Browse scans by keys; speak and print through one announcer; report events.
 
@@ -104,6 +119,7 @@ class ConsoleSession:
         self._list: _ElementsList | None = None
         self._learn = False
         self._warned: list[tuple[str, float, float]] = []
+        self._guide: _Guidance | None = None
         self._closed = False
         self._lock = threading.RLock()
 
@@ -180,6 +196,7 @@ class ConsoleSession:
             if self._closed:
                 return
             self._closed = True
+        self._close_guidance()
         speaker = self.announcer.speaker
         if speaker is not None:
             speaker.wait_idle(wait_s)
@@ -242,7 +259,8 @@ class ConsoleSession:
                 "step_back": lambda: self.walk(forward=-self.config.console.step_m),
                 "turn_left": lambda: self.walk(turn=self.config.console.turn_deg),
                 "turn_right": lambda: self.walk(turn=-self.config.console.turn_deg),
-                "guide": lambda: self.say(self.msg("console.guide_unavailable")),
+                "guide": self._start_guidance,
+                "stop_guidance": self._stop_guidance,
                 "quit": self._quit,
             }.get(action)
             if handler is None:
@@ -406,7 +424,98 @@ class ConsoleSession:
                           text=self.msg(key, what=what))
             if turn or moved:
                 self.scan(after_walk=True)
+                self._guidance_step()
             return results
+
+    # -- guidance ----------------------------------------------------------------------
+
+    def _user_pose(self) -> tuple[float, float, float]:
+        """Where the user is now in the frame of the scan the route was planned on."""
+        g = self._guide
+        walker = self.surveyor.walker
+        if g is None or walker is None:
+            return 0.0, 0.0, 0.0
+        dx, dy = walker.position[0] - g.origin[0], walker.position[1] - g.origin[1]
+        h = math.radians(g.heading)
+        x = dx * math.cos(h) + dy * math.sin(h)
+        y = -dx * math.sin(h) + dy * math.cos(h)
+        return x, y, walker.heading - g.heading
+
+    def _start_guidance(self) -> None:
+        """``g``: plan a route to the current item and say it; steps then update it."""
+        from app.routes import Planner, describe_route
+
+        if self._no_scan():
+            return
+        if self.current is None:
+            self.say(self.msg("console.guide_choose", keyname=self.key_for("next_door")))
+            return
+        planner = Planner.from_model(self.model, self.config.routes)
+        route = planner.plan_to_item(self.current) if planner is not None else None
+        lines = describe_route(route, self.phraser)
+        self.say(self.phraser.join(lines), "info")
+        if route is None:
+            self._guide = None
+            return
+        walker = self.surveyor.walker
+        origin = walker.position if walker is not None else (0.0, 0.0)
+        heading = walker.heading if walker is not None else 0.0
+        self._guide = _Guidance(route=route, origin=origin, heading=heading, planner=planner)
+        from app.routes import Pose, next_instruction
+
+        self._guide.last = next_instruction(route, Pose(0.0, 0.0, 0.0), self.phraser)
+        self.emit("guidance", item=self.current.get("id"), text=self.phraser.join(lines),
+                  length_m=round(route.length_m, 2))
+        self._haptic_cue()
+
+    def _guidance_step(self) -> None:
+        from app.routes import Pose, next_instruction
+
+        g = self._guide
+        if g is None:
+            return
+        x, y, heading = self._user_pose()
+        ins = next_instruction(g.route, Pose(x, y, heading), self.phraser, from_leg=g.leg)
+        g.leg = ins.leg
+        g.last = ins
+        self.say(ins.text, "info")
+        self.emit("guidance", text=ins.text, arrived=ins.arrived)
+        if ins.arrived:
+            self._close_guidance()
+        else:
+            self._haptic_cue(ins.waypoint)
+
+    def _haptic_cue(self, waypoint: tuple[float, float] | None = None) -> None:
+        """One haptic cue for the user's pose, when a haptic backend is configured."""
+        g = self._guide
+        if g is None or self.config.haptics.backend == "none":
+            return
+        from app.haptics import HapticField, make_backend
+
+        if g.haptics is None:
+            g.haptics = make_backend(self.config.haptics,
+                                     notify=lambda key: self.say(self.msg(key), "info"))
+            g.field = HapticField(g.planner.map, self.config.haptics,
+                                  contact_m=self.config.routes.clearance_m)
+        x, y, heading = self._user_pose()
+        if waypoint is None and len(g.route.waypoints) > 1:
+            waypoint = tuple(g.route.waypoints[1])
+        cue = g.field.cue(x, y, heading, waypoint=waypoint)
+        g.haptics.send(cue)
+        self.emit("haptic", resistance=round(cue.resistance, 3), pull=round(cue.pull, 3))
+
+    def _close_guidance(self) -> None:
+        g, self._guide = self._guide, None
+        if g is not None and g.haptics is not None:
+            g.haptics.close()
+
+    def _stop_guidance(self) -> None:
+        """``G``: stop guiding."""
+        if self._guide is None:
+            self.say(self.msg("console.guide_none"))
+            return
+        self._close_guidance()
+        self.say(self.msg("console.guide_stopped"), "info")
 
     def _part_word(self, label: str) -> str:
         try:

@@ -128,7 +128,9 @@ console:
   learn_on: "Learn mode: press a key to hear what it does"
   unknown_key: "{keyname}: no action. Press {help} for help"
   goodbye: Goodbye
-  guide_unavailable: Guidance is not available yet
+  guide_choose: "Choose an item first, for example a door with {keyname}, then ask for guidance"
+  guide_none: No guidance to stop
+  guide_stopped: Guidance stopped
   not_walkable: Walking works only in a simulated scene
   walked_forward: "Forward {distance}"
   walked_back: "Back {distance}"
@@ -186,6 +188,7 @@ console:
     turn_left: turn left
     turn_right: turn right
     guide: guide me to the current item
+    stop_guidance: stop guidance
     quit: quit
   part:
     wall: wall

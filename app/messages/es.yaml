@@ -116,7 +116,9 @@ console:
   learn_on: "Modo aprendizaje: pulse una tecla para oír qué hace"
   unknown_key: "{keyname}: sin acción. Pulse {help} para la ayuda"
   goodbye: Adiós
-  guide_unavailable: La guía todavía no está disponible
+  guide_choose: "Elija primero un elemento, por ejemplo una puerta con {keyname}, y pida la guía"
+  guide_none: No hay guía que detener
+  guide_stopped: Guía detenida
   not_walkable: Solo se puede caminar en una escena simulada
   walked_forward: "Adelante {distance}"
   walked_back: "Atrás {distance}"
@@ -174,6 +176,7 @@ console:
     turn_left: girar a la izquierda
     turn_right: girar a la derecha
     guide: guiarme al elemento actual
+    stop_guidance: detener la guía
     quit: salir
   part:
     wall: pared

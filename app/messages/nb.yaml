@@ -116,7 +116,9 @@ console:
   learn_on: "Læremodus: trykk en tast for å høre hva den gjør"
   unknown_key: "{keyname}: ingen handling. Trykk {help} for hjelp"
   goodbye: Ha det
-  guide_unavailable: Veiledning er ikke tilgjengelig ennå
+  guide_choose: "Velg noe først, for eksempel en dør med {keyname}, og be så om veiledning"
+  guide_none: Ingen veiledning å stoppe
+  guide_stopped: Veiledningen er stoppet
   not_walkable: Å gå fungerer bare i en simulert scene
   walked_forward: "Fram {distance}"
   walked_back: "Tilbake {distance}"
@@ -174,6 +176,7 @@ console:
     turn_left: snu til venstre
     turn_right: snu til høyre
     guide: led meg til det valgte
+    stop_guidance: stopp veiledningen
     quit: avslutt
   part:
     wall: vegg

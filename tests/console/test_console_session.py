@@ -109,7 +109,7 @@ def test_unknown_keys_and_guide_are_said(session: ConsoleSession):
     session.handle_key("z")
     assert session.announcer.last.text == "z: no action. Press question mark for help"
     session.handle_key("g")
-    assert session.announcer.last.text == "Guidance is not available yet"
+    assert session.announcer.last.text.startswith("Choose an item first")
 
 
 def test_events_of_a_session(session: ConsoleSession):

@@ -1,0 +1,60 @@
+"""Guidance in the console: ``g`` plans a route to the focused item and says it; each step
+updates it; following it reaches the item without a collision; ``G`` stops it."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from app.config import load_config
+from app.console.session import build_session
+
+
+def _session(scene: str, events: list):
+    cfg = load_config(None, {"speech": {"backend": "none"}})
+    cfg = dataclasses.replace(cfg, scanner=dataclasses.replace(cfg.scanner, sweep_time_s=3.0))
+    printed: list[str] = []
+    s = build_session(cfg, scene, on_event=lambda t, **f: events.append((t, f)),
+                      printer=printed.append, mode="screen-reader")
+    return s, printed
+
+
+def test_guide_to_the_open_door_and_arrive_without_a_collision():
+    events: list = []
+    s, printed = _session("scenes/seminar_room.yaml", events)
+    s.start()
+    doors = s.model["doors"]
+    target = next(d for d in doors if d["state"] == "open")
+    while s.current is None or s.current.get("id") != target["id"]:
+        s.handle_key("d")
+    s.handle_key("g")
+    assert any(line.startswith("Route to") for line in printed), printed[-3:]
+    for _ in range(40):
+        g = s._guide
+        if g is None:
+            break
+        ins = g.last
+        if abs(ins.turn_deg) >= 15:
+            s.walk(turn=round(ins.turn_deg / 15) * 15)
+        else:
+            s.walk(forward=min(0.5, max(ins.distance_m, 0.1)))
+    kinds = [t for t, _ in events]
+    assert "collision" not in kinds
+    assert any(f.get("arrived") for t, f in events if t == "guidance"), printed[-5:]
+    assert any(line.startswith("Arrived") for line in printed)
+    s.close("test done")
+
+
+def test_guidance_needs_an_item_and_can_be_stopped():
+    events: list = []
+    s, printed = _session("scenes/seminar_room.yaml", events)
+    s.start()
+    s.handle_key("g")
+    assert printed[-1].startswith("Choose an item first")
+    s.handle_key("G")
+    assert printed[-1] == "No guidance to stop"
+    s.handle_key("o")
+    s.handle_key("g")
+    assert printed[-1].startswith(("Route to", "No route"))
+    s.handle_key("G")
+    assert printed[-1] == "Guidance stopped"
+    s.close("test done")
