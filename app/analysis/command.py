@@ -79,6 +79,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if args.json:
         sys.stdout.write(text + "\n")
     else:
-        for line in summary_lines(model):
+        from app.phrasing import Phraser
+
+        for line in summary_lines(model, Phraser.from_config(config.speech)):
             print(line)
     return 0

@@ -247,3 +247,10 @@ haptics:
   evdev_missing: "Force feedback needs the python-evdev package; haptic cues are logged instead"
   no_device: "No force-feedback device found; haptic cues are logged instead"
   no_aplay: "The aplay program is missing; haptic sound is written to a file only"
+
+# `guidedog analyze`: the plain-text summary of one scan.
+analyze:
+  floor: "Floor ({kind}): the scanner stands {distance} above it"
+  ceiling: "Ceiling {distance} above the floor"
+  timing: "{points} points, {downsampled} after downsampling, analysed in {ms} milliseconds"
+  kind: {floor: level floor, ramp: a ramp, ground: ground outdoors}

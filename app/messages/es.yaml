@@ -235,3 +235,10 @@ haptics:
   evdev_missing: "La respuesta de fuerza necesita el paquete python-evdev; las señales hápticas se registran"
   no_device: "No hay ningún dispositivo de respuesta de fuerza; las señales hápticas se registran"
   no_aplay: "Falta el programa aplay; el sonido háptico solo se guarda en un archivo"
+
+# `guidedog analyze`: el resumen en texto de un escaneo.
+analyze:
+  floor: "Suelo ({kind}): el escáner está a {distance} por encima"
+  ceiling: "Techo a {distance} sobre el suelo"
+  timing: "{points} puntos, {downsampled} tras reducir, analizados en {ms} milisegundos"
+  kind: {floor: suelo plano, ramp: una rampa, ground: terreno exterior}

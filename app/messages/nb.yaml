@@ -235,3 +235,10 @@ haptics:
   evdev_missing: "Krafttilbakemelding trenger pakken python-evdev; haptiske signaler logges i stedet"
   no_device: "Fant ingen enhet med krafttilbakemelding; haptiske signaler logges i stedet"
   no_aplay: "Programmet aplay mangler; haptisk lyd skrives bare til en fil"
+
+# `guidedog analyze`: tekstsammendraget av én skanning.
+analyze:
+  floor: "Gulv ({kind}): skanneren står {distance} over det"
+  ceiling: "Tak {distance} over gulvet"
+  timing: "{points} punkter, {downsampled} etter nedsampling, analysert på {ms} millisekunder"
+  kind: {floor: plant gulv, ramp: en rampe, ground: bakken utendørs}
