@@ -136,7 +136,7 @@ def classify(s: Shape, planar: bool = False) -> tuple[str, float]:
     L, W, H = s.length, s.width, s.height
     if H >= 1.9 and L <= 0.3:
         return "pole", 0.8
-    if 1.1 <= H <= 2.0 and L <= 0.6 and s.mid_width <= 0.12:
+    if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
         return "lamp", 0.7
     if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
             and s.head_ratio < 0.75:
@@ -234,7 +234,26 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
 
 MERGE_GAP_CELLS = 2          # clusters this close (10 cm; 25 cm when tall) ...
 MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a shadow split it);
-                             # clusters that touch (5 cm) always are
+                             # clusters 5 cm apart always are
+
+
+def _pairs_within(labels: np.ndarray, k: int) -> np.ndarray:
+    """Pairs of cluster labels ``(i, j)``, ``i < j``, whose cells come within ``k`` cells."""
+    rows, cols = labels.shape
+    pad = np.pad(labels, k, constant_values=-1)
+    found = []
+    for dr in range(-k, k + 1):
+        for dc in range(0, k + 1):
+            if dc == 0 and dr <= 0:
+                continue
+            other = pad[k + dr:k + dr + rows, k + dc:k + dc + cols]
+            sel = (labels >= 0) & (other >= 0) & (labels != other)
+            if sel.any():
+                a, b = labels[sel], other[sel]
+                found.append(np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1))
+    if not found:
+        return np.zeros((0, 2), dtype=np.int64)
+    return np.unique(np.concatenate(found), axis=0)
 
 
 def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
@@ -243,12 +262,10 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
     if count < 2:
         return labels
     lab = labels[ij[:, 0], ij[:, 1]]
-    heights = np.zeros(count)
-    for k in range(count):                          # one pass per cluster, not per point
-        zk = z[lab == k]
-        heights[k] = np.percentile(zk, 98) if len(zk) else 0.0
-    boxes = np.array([[*np.argwhere(labels == k).min(axis=0), *np.argwhere(labels == k).max(axis=0)]
-                      for k in range(count)])
+    order = np.argsort(lab, kind="stable")
+    bounds = np.searchsorted(lab[order], np.arange(count + 1))
+    heights = np.array([np.percentile(z[order[bounds[k]:bounds[k + 1]]], 98)
+                        if bounds[k + 1] > bounds[k] else 0.0 for k in range(count)])
     parent = np.arange(count)
 
     def root(k: int) -> int:
@@ -256,18 +273,20 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
             k = parent[k]
         return k
 
-    for i in range(count):
-        for j in range(i + 1, count):
-            gap = max(boxes[j, 0] - boxes[i, 2], boxes[i, 0] - boxes[j, 2],
-                      boxes[j, 1] - boxes[i, 3], boxes[i, 1] - boxes[j, 3])
+    def join(pairs: np.ndarray, need_alike: bool, need_tall: bool) -> None:
+        for i, j in pairs:
             alike = abs(heights[i] - heights[j]) <= MERGE_HEIGHT_M
-            tall = min(heights[i], heights[j]) >= 1.2
-            if gap <= 1 or (alike and gap <= MERGE_GAP_CELLS) or (alike and tall and gap <= 5):
+            tall = min(heights[i], heights[j]) >= 1.0
+            if (alike or not need_alike) and (tall or not need_tall):
                 parent[root(j)] = root(i)
+
+    # cells of different clusters k apart leave k - 1 empty cells between them
+    join(_pairs_within(labels, 2), need_alike=False, need_tall=False)
+    join(_pairs_within(labels, MERGE_GAP_CELLS + 1), need_alike=True, need_tall=False)
+    join(_pairs_within(labels, 6), need_alike=True, need_tall=True)
     roots = np.array([root(k) for k in range(count)])
     _, dense = np.unique(roots, return_inverse=True)
-    out = np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
-    return out
+    return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
 
 
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
