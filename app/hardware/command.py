@@ -120,7 +120,7 @@ def run_scan(config: Config, args: argparse.Namespace) -> int:
 
     def progress(fraction: float) -> None:
         if not quiet:
-            _err(f"scan: {round(fraction * 100)} %")
+            _err(f"scan: {round(fraction * 100)} percent swept")
 
     scanner = HardwareScanner(config)
     try:

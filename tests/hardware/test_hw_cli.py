@@ -34,7 +34,7 @@ def test_scan_writes_the_cloud(make_rig, tmp_path: Path, capsys) -> None:
     captured = capsys.readouterr()
     assert rc == 0, captured.err
     assert captured.out == ""
-    assert "scan: 50 %" in captured.err
+    assert "scan: 50 percent swept" in captured.err
     points = np.load(out)
     assert points.ndim == 2 and points.shape[1] == 3 and len(points) > 100000
     assert not rig.servo.torque_enabled
