@@ -74,7 +74,8 @@ class JsonlEventLog:
     """Appends events to a JSON Lines file, one flushed (and fsync'd) line each.
 
     Every line has ``t`` (seconds since the log opened, monotonic), ``wall`` (ISO 8601 UTC),
-    ``type`` and ``session``, then the event's own fields.
+    ``type`` and ``session``, then the event's own fields (a field named like one of those is
+    renamed: a warning's hazard ``type`` is logged as ``hazard_type``).
 
     Args:
         path: the log file (its folder is created).
@@ -102,13 +103,22 @@ class JsonlEventLog:
 
     def __call__(self, type: str, /, **fields: Any) -> None:
         """Write one event (silently ignored once closed)."""
-        record = {"t": round(self._clock() - self._t0, 4),
-                  "wall": dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds"),
-                  "type": type, "session": self.session, **fields}
-        line = json.dumps(record, ensure_ascii=False, default=_plain)
         with self._lock:
             if self._fh is None:
                 return
+            # The clock is read under the lock, so ``t`` never goes back down the file
+            # (the console and the speaker log from different threads).
+            record = {"t": round(self._clock() - self._t0, 4),
+                      "wall": dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds"),
+                      "type": type, "session": self.session}
+            for key, value in fields.items():
+                # A field named like the envelope (a warning's hazard ``type``) must not
+                # replace it: it is kept as ``hazard_type`` (warnings) or ``<event>_<key>``.
+                if key in record:
+                    key = ("hazard_type" if (type, key) == ("warning", "type")
+                           else f"{type}_{key}")
+                record[key] = value
+            line = json.dumps(record, ensure_ascii=False, default=_plain)
             self._fh.write(line + "\n")
             self._fh.flush()
             if self._fsync:

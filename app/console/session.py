@@ -744,4 +744,8 @@ def build_session(config: Config, source: str | None = None, *,
     announcer = Announcer(speaker, mode or config.console.mode, printer=printer,
                           join=phraser.message("console.join"),
                           history_size=config.console.history_size, force_print=text_only)
-    return ConsoleSession(config, announcer, surveyor, phraser=phraser, on_event=on_event)
+    session = ConsoleSession(config, announcer, surveyor, phraser=phraser, on_event=on_event)
+    if isinstance(surveyor, SourceSurveyor):
+        surveyor.on_sweep = lambda fraction: session.say(
+            session.msg("console.sweep", round(fraction * 100)), "progress")
+    return session

@@ -72,6 +72,8 @@ class SourceSurveyor:
         self.source = source
         self.kind = source_kind(source)
         self.walker: Walker | None = None
+        self.on_sweep: Callable[[float], None] | None = None
+        """Called with 0.25, 0.5 and 0.75 during a live sweep (the console says them)."""
         if self.kind == "scene":
             from app.sim.simulator import Simulator
 
@@ -93,7 +95,7 @@ class SourceSurveyor:
             points, source = cloud.points, {"kind": "scene", "name": self.name}
             load_ms = (time.perf_counter() - t0) * 1000.0
         else:
-            scan = acquire(self.source, self.config, seed=seed)
+            scan = acquire(self.source, self.config, seed=seed, progress=self.on_sweep)
             points, source, load_ms = scan.points, scan.source, scan.load_ms
         if progress is not None:
             progress(len(points))

@@ -18,16 +18,23 @@ DANGER = {"drop_off": 3, "stairs_down": 3, "step_down": 2, "stairs_up": 2, "step
 AHEAD_DEG = 45.0
 
 
+DROPS = ("drop_off", "stairs_down", "step_down")
+
+
 def severity(kind: str, distance: float, bearing_deg: float) -> str:
     """urgent / warning / info from the type's danger and how near and ahead it is.
 
-    A drop, stairs down or any step within 2 metres ahead is urgent; within 2 metres elsewhere,
-    or up to 4 metres ahead, a warning; farther, information.
+    A drop, stairs down or a step down within 2 metres ahead is urgent; any other hazard
+    within 2 metres ahead, a drop within 2 metres elsewhere, or a dangerous one up to 4 metres
+    ahead, a warning; the rest information.
     """
     score = DANGER[kind]
     ahead = abs(bearing_deg) <= AHEAD_DEG
     if distance <= 2.0:
-        score += 1 + (ahead and kind in ("drop_off", "stairs_down", "step_down"))
+        if ahead:
+            score += 2 if kind in DROPS else 1
+        elif kind not in DROPS:
+            score -= 1
     elif distance > 4.0 or not ahead:
         score -= 1
     if score >= 4:
@@ -61,7 +68,7 @@ def finish_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         if hc is not None:
             _mark(cells, FloorHazard(kind, hc, height, {}))
     rank = {"urgent": 0, "warning": 1, "info": 2}
-    items.sort(key=lambda it: (rank[it["severity"]], it["distance"]))
+    items.sort(key=lambda it: (rank[it["severity"]], -DANGER[it["type"]], it["distance"]))
     for k, it in enumerate(items, 1):
         it["id"] = f"hazard-{k}"
     a.model["hazards"] = items
