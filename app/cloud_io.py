@@ -55,9 +55,7 @@ def read_cloud(path: str | Path) -> np.ndarray:
         pts = _read_xyz(p)
     else:
         pts = _read_open3d(p)
-    if pts.shape[0] > MAX_POINTS:
-        raise CloudError(f"{p}: {pts.shape[0]:,} points is too many; expected at most "
-                         f"{MAX_POINTS:,}")
+    _check_count(p, pts.shape[0])
     pts = pts[np.isfinite(pts).all(axis=1)]
     if pts.shape[0] == 0:
         raise CloudError(f"{p}: no valid points (all empty, NaN or infinite); expected x y z "
@@ -77,6 +75,7 @@ def _read_npy(p: Path) -> np.ndarray:
     if arr.dtype.kind not in "fiu" or arr.ndim < 2 or arr.shape[-1] < 3:
         raise CloudError(f"{p}: array of shape {arr.shape} and type {arr.dtype}; expected an "
                          "N x 3 numeric array")
+    _check_count(p, int(np.prod(arr.shape[:-1])))
     try:
         return np.asarray(arr[..., :3], dtype=np.float64).reshape(-1, 3)
     except (ValueError, OSError) as exc:
@@ -122,11 +121,34 @@ def _pcd_header(p: Path) -> dict[str, str]:
     return header
 
 
+def _check_count(p: Path, n: int) -> None:
+    if n > MAX_POINTS:
+        raise CloudError(f"{p}: {n:,} points is too many; expected at most {MAX_POINTS:,}")
+
+
+def _ply_vertices(p: Path) -> int | None:
+    with p.open("rb") as fh:
+        for _ in range(50):
+            line = fh.readline().decode("ascii", errors="replace").split()
+            if line[:2] == ["element", "vertex"] and len(line) == 3 and line[2].isdigit():
+                return int(line[2])
+            if line[:1] == ["end_header"]:
+                break
+    return None
+
+
 def _read_open3d(p: Path) -> np.ndarray:
     import open3d as o3d
 
+    if p.suffix.lower() == ".ply":
+        n = _ply_vertices(p)
+        if n is not None:
+            _check_count(p, n)
     if p.suffix.lower() == ".pcd":
         header = _pcd_header(p)
+        n = _expected_points(header)
+        if n is not None:
+            _check_count(p, n)
         fields = header.get("FIELDS", "").split()
         if "DATA" not in header or not {"x", "y", "z"} <= set(fields):
             raise CloudError(f"{p}: not a PCD point cloud with x y z fields; expected a PCD "
@@ -143,12 +165,7 @@ def _read_open3d(p: Path) -> np.ndarray:
     if "positions" not in cloud.point or len(cloud.point.positions) == 0:
         raise CloudError(f"{p}: no points could be read (truncated or damaged?); expected "
                          "x y z data")
-    pts = cloud.point.positions.numpy().astype(np.float64)
-    if p.suffix.lower() == ".pcd":
-        expected = _expected_points(_pcd_header(p))
-        if expected is not None and len(pts) == 0:
-            raise CloudError(f"{p}: truncated; expected {expected:,} points")
-    return pts
+    return cloud.point.positions.numpy().astype(np.float64)
 
 
 def _expected_points(header: dict[str, str]) -> int | None:

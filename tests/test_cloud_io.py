@@ -71,3 +71,21 @@ def test_write_is_atomic(tmp_path):
     with pytest.raises(CloudError):
         write_cloud(tmp_path / "no-dir" / "c.ply", np.zeros((3, 3)))
     assert not list(tmp_path.rglob("*.ply"))
+
+
+def test_absurdly_large_clouds_are_refused_before_loading(tmp_path):
+    """A header that promises too many points is refused without reading the data."""
+    big = np.lib.format.open_memmap(tmp_path / "big.npy", mode="w+", dtype=np.float32,
+                                    shape=(70_000_000, 3))     # a sparse file: no disk used
+    del big
+    with pytest.raises(CloudError, match="too many"):
+        read_cloud(tmp_path / "big.npy")
+    ply = tmp_path / "big.ply"
+    ply.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 90000000\n"
+                    b"property float x\nproperty float y\nproperty float z\nend_header\n")
+    with pytest.raises(CloudError, match="too many"):
+        read_cloud(ply)
+    pcd = write(tmp_path, "big.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                "COUNT 1 1 1\nWIDTH 80000000\nHEIGHT 1\nPOINTS 80000000\nDATA binary\n")
+    with pytest.raises(CloudError, match="too many"):
+        read_cloud(pcd)
