@@ -1,0 +1,125 @@
+"""``guidedog trial``: run a trial script, summarise logs, or replay a log (``trial-log.md``).
+
+- ``guidedog trial SCRIPT [--log FILE] [--participant ID]``: one plain line per step; exit 1
+  when an ``expect`` fails, a ``wait`` times out or a task is not done (one line on stderr:
+  the step and what was expected); exit 2 for a bad script.
+- ``guidedog trial --summary LOG... [--csv FILE]``: per session and task, one line each;
+  ``--csv`` also writes the figures for a spreadsheet (``-``: CSV on stdout instead).
+- ``guidedog trial --replay LOG``: press the logged keys again; exit 1 when what is said
+  differs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from app.config import Config
+from app.errors import GuidedogError, InputError
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    """Add the ``trial`` subcommand."""
+    p = sub.add_parser(
+        "trial", parents=[common],
+        help="run a scripted usability trial headless; summarise or replay its logs",
+        description="Run a trial script (trials/*.yaml) against the real console, headless: "
+                    "keys in, speech and events out, every event logged as one JSON line. "
+                    "Or summarise session logs (--summary), or replay one (--replay).",
+        epilog="examples: guidedog trial trials/find_open_door.yaml --participant P01; "
+               "guidedog trial --summary logs/*.jsonl --csv study.csv; "
+               "guidedog trial --replay logs/find_open_door-P01.jsonl")
+    p.add_argument("script", metavar="SCRIPT", nargs="?", help="the trial script (YAML)")
+    p.add_argument("--log", metavar="FILE", default=None,
+                   help="append the session's events to FILE (default: a new file in "
+                        "trial.log_dir)")
+    p.add_argument("--participant", metavar="ID", default=None,
+                   help="the participant (overrides the script's)")
+    p.add_argument("--summary", metavar="LOG", nargs="+", default=None,
+                   help="summarise these logs: per session and task")
+    p.add_argument("--csv", metavar="FILE", default=None,
+                   help="with --summary: also write the figures as CSV to FILE (- for "
+                        "stdout)")
+    p.add_argument("--replay", metavar="LOG", default=None,
+                   help="replay the keys and walks of LOG and report what was said "
+                        "differently")
+    p.set_defaults(func=run)
+
+
+def _out(line: str) -> None:
+    print(line, flush=True)
+
+
+def _note(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def run(config: Config, args: argparse.Namespace) -> int:
+    """Run, summarise or replay.
+
+    Returns:
+        0 passed / identical; 1 a failed step, a task not done, or a different replay.
+
+    Raises:
+        InputError: a bad script, a missing log, or conflicting options (exit 2).
+    """
+    modes = [m for m in ("script", "summary", "replay") if getattr(args, m, None)]
+    if len(modes) != 1:
+        raise InputError("trial: expected exactly one of SCRIPT, --summary LOG... or "
+                         "--replay LOG" + (f"; got {' and '.join(modes)}" if modes else ""))
+    if args.csv and not args.summary:
+        raise InputError("trial: --csv goes with --summary LOG...")
+    if args.summary:
+        return _summary(args.summary, args.csv)
+    if args.replay:
+        return _replay(args.replay)
+    return _trial(config, args)
+
+
+def _trial(config: Config, args: argparse.Namespace) -> int:
+    from app.trial.runner import TrialRunner, default_log_path, trial_config
+    from app.trial.script import load_script
+
+    script = load_script(args.script, config)
+    run_config = trial_config(config, script, speech=getattr(args, "speech", None),
+                              voice=getattr(args, "voice", None),
+                              seed=getattr(args, "seed", None))
+    participant = args.participant if args.participant is not None else script.participant
+    log_path = Path(args.log) if args.log else default_log_path(script, run_config,
+                                                                participant)
+    runner = TrialRunner(script, run_config, log_path, participant=participant, out=_out,
+                         show_said=not run_config.quiet)
+    result = runner.run()
+    if not result.passed:
+        raise GuidedogError(result.failure)
+    return 0
+
+
+def _summary(logs: list[str], csv_path: str | None) -> int:
+    from app.trial.logs import read_sessions
+    from app.trial.summary import report, summarise, to_csv
+
+    sessions = [s for log in logs for s in read_sessions(log, _note)]
+    rows = summarise(sessions)
+    if not rows:
+        _note("the logs have no sessions")
+    if csv_path == "-":
+        sys.stdout.write(to_csv(rows))
+        sys.stdout.flush()
+        return 0
+    for line in report(rows):
+        _out(line)
+    if csv_path:
+        try:
+            Path(csv_path).write_text(to_csv(rows), encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"{csv_path}: cannot write the CSV ({exc.strerror})") from None
+    return 0
+
+
+def _replay(log: str) -> int:
+    from app.trial.logs import read_sessions
+    from app.trial.replay import replay_log
+
+    return replay_log(read_sessions(log, _note), _out, _note)
