@@ -239,6 +239,11 @@ MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a sh
 
 def _pairs_within(labels: np.ndarray, k: int) -> np.ndarray:
     """Pairs of cluster labels ``(i, j)``, ``i < j``, whose cells come within ``k`` cells."""
+    occupied = np.argwhere(labels >= 0)
+    if len(occupied) == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    (r0, c0), (r1, c1) = occupied.min(axis=0), occupied.max(axis=0) + 1
+    labels = labels[r0:r1, c0:c1]                   # only where there are clusters
     rows, cols = labels.shape
     pad = np.pad(labels, k, constant_values=-1)
     found = []
@@ -283,7 +288,8 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
     # cells of different clusters k apart leave k - 1 empty cells between them
     join(_pairs_within(labels, 2), need_alike=False, need_tall=False)
     join(_pairs_within(labels, MERGE_GAP_CELLS + 1), need_alike=True, need_tall=False)
-    join(_pairs_within(labels, 6), need_alike=True, need_tall=True)
+    tall_labels = np.where(np.isin(labels, np.flatnonzero(heights >= 1.0)), labels, -1)
+    join(_pairs_within(tall_labels, 6), need_alike=True, need_tall=True)
     roots = np.array([root(k) for k in range(count)])
     _, dense = np.unique(roots, return_inverse=True)
     return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
