@@ -105,8 +105,8 @@ def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
     normals = normals[good] / norm[good, None]
     offsets = -np.einsum("ij,ij->i", normals, a[good])
     sample = points[idx[_subset(m, cfg.ransac_sample_points)]].astype(np.float32)
-    dist = np.abs(sample @ normals.T.astype(np.float32) + offsets.astype(np.float32))
-    score = (dist < cfg.ransac_distance_m).sum(axis=0)
+    dist = np.abs(normals.astype(np.float32) @ sample.T + offsets.astype(np.float32)[:, None])
+    score = np.count_nonzero(dist < cfg.ransac_distance_m, axis=1)   # (hypotheses,)
     best = int(np.argmax(score))
     return normals[best], float(offsets[best])
 

@@ -81,6 +81,12 @@ def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 
 def cell_outline(cells: np.ndarray, origin: tuple[float, float], res: float) -> np.ndarray:
     """The convex outline of a set of grid cells ``(K, 2)`` (row, col) as a floor polygon."""
+    if len(cells) > 8:                   # only each row's two end cells can be on the hull
+        order = np.lexsort((cells[:, 1], cells[:, 0]))
+        cells = cells[order]
+        first = np.r_[True, cells[1:, 0] != cells[:-1, 0]]
+        last = np.r_[cells[1:, 0] != cells[:-1, 0], True]
+        cells = cells[first | last]
     r, c = cells[:, 0].astype(np.float64), cells[:, 1].astype(np.float64)
     corners = np.concatenate([np.stack([c + dc, r + dr], axis=1)
                               for dr in (0, 1) for dc in (0, 1)])
