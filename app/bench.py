@@ -68,12 +68,9 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
     engine: list[float] = []
     peaks = []
     for _ in range(runs):
-        tracemalloc.start()
         t0 = time.perf_counter()
         model = analyze(cloud, config.analysis, source=source).model
         wall_ms = (time.perf_counter() - t0) * 1000.0
-        peaks.append(tracemalloc.get_traced_memory()[1])
-        tracemalloc.stop()
         for k, v in model["timings_ms"].items():
             if not k.startswith("plane_"):
                 per_step.setdefault(k, []).append(v)
@@ -81,6 +78,11 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
         # the paper's pipeline alone (no scene understanding), the figure of its Table 1
         engine.append(analyze(cloud, config.analysis, source=source,
                               detectors=()).model["timings_ms"]["total"])
+    # memory in a run of its own: tracing allocations slows numpy down several times
+    tracemalloc.start()
+    analyze(cloud, config.analysis, source=source)
+    peaks.append(tracemalloc.get_traced_memory()[1])
+    tracemalloc.stop()
     medians = {k: round(statistics.median(v), 2) for k, v in per_step.items()}
     total = medians["total"]
     return {"points": int(len(cloud)), "downsampled": model["stats"]["downsampled_points"],
