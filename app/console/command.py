@@ -59,7 +59,18 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if getattr(args, "mode", None):
         config = dataclasses.replace(
             config, console=dataclasses.replace(config.console, mode=args.mode))
-    source = args.source or default_source(config)
+    source = args.source
+    note = None
+    if source is None:
+        # the scanner when one is configured and answers, else the default scene, saying so
+        source = default_source(config)
+        if config.sources.laser_port:
+            from app.hardware.probe import scanner_answers
+
+            if scanner_answers(config):
+                source = "scanner"
+            else:
+                note = ("console.scanner_fallback", config.sources.laser_port)
     sink = JsonlEventLog(args.log, fsync=config.trial.fsync) if args.log else None
     printer = None
     if sink is not None:
@@ -71,6 +82,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
             log_sink("said", text=line)
     try:
         session = build_session(config, source, on_event=sink, printer=printer)
+        if note is not None:
+            session.say(session.msg(note[0], port=note[1]), "info")
         if sink is not None:
             sink("session_start", participant=None, source=source,
                  voice=config.speech.voice, config=_plain_config(config), version=__version__,

@@ -92,6 +92,7 @@ voice_sample: "This is the {name} voice. Step down, 1 metre, 12 o'clock."
 
 # The accessible console (app/console). `join` joins several lines into one utterance.
 console:
+  scanner_fallback: "The scanner on {port} does not answer; using the simulated scene"
   sweep: {one: "Scanning, {n} percent", other: "Scanning, {n} percent"}
   join: ". "
   prompt: "guidedog> "

@@ -80,6 +80,7 @@ voice_sample: "Esta es la voz {name}. Escalón abajo, 1 metro, a las 12."
 
 # La consola accesible (app/console). `join` une varias líneas en un solo enunciado.
 console:
+  scanner_fallback: "El escáner en {port} no responde; se usa la escena simulada"
   sweep: {one: "Escaneando, {n} por ciento", other: "Escaneando, {n} por ciento"}
   join: ". "
   prompt: "guidedog> "

@@ -80,6 +80,7 @@ voice_sample: "Dette er stemmen {name}. Trinn ned, 1 meter, klokka 12."
 
 # Den tilgjengelige konsollen (app/console). `join` setter flere linjer sammen til én ytring.
 console:
+  scanner_fallback: "Skanneren på {port} svarer ikke; bruker den simulerte scenen"
   sweep: {one: "Skanner, {n} prosent", other: "Skanner, {n} prosent"}
   join: ". "
   prompt: "guidedog> "
