@@ -53,6 +53,9 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         near = np.abs(pts[:, :2] @ w.normal + w.offset) < 2.5
         lay = _wall_layout(w, pts[near])
         s, d, z = lay["s"], lay["d"], lay["z"]
+        face = np.abs(d) < 0.05
+        if face.sum() >= 20:                   # measure from the face itself: the fitted line
+            d = d - float(np.median(d[face]))  # may lean toward a recessed door's leaf
         lo, hi = w.s0 - 0.1, w.s1 + 0.1
         nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
         col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
@@ -71,7 +74,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
         seen = occ.any(axis=1) | filled
         # a column is a door column when the wall is missing from 0.15 m to DOOR_TOP_M
-        door_col = ~occ[:, 2:int(DOOR_TOP_M * 10)].any(axis=1) & ~filled
+        # (two stray bins allowed: a leaf's few returns can average onto the face)
+        door_col = (occ[:, 2:int(DOOR_TOP_M * 10)].sum(axis=1) <= 2) & ~filled
         low_wall = occ[:, 1:6].any(axis=1)
         wall_id = f"wall-{k + 1}"
         for a0, a1 in _runs(door_col):

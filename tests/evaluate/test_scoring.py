@@ -63,4 +63,4 @@ def test_grid_recall_and_precision_cell_by_cell():
     assert s["walkable_recall"] == 0.75
     assert s["obstacle_recall"] == 1.0                  # the hazard cell counts as blocked
     assert s["walkable_precision"] == 1.0
-    assert HAZARD == ord("!")
+    assert ord("!") == HAZARD
