@@ -38,17 +38,25 @@ def nearest_in_polygon(poly: np.ndarray) -> np.ndarray:
     return best
 
 
+def points_in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd test of ``(N, 2)`` points against one polygon ``(K, 2)`` (vectorised over the
+    points; the loop runs over the polygon's edges)."""
+    pts = np.atleast_2d(np.asarray(pts, dtype=np.float64))
+    x, y = pts[:, 0], pts[:, 1]
+    inside = np.zeros(len(pts), dtype=bool)
+    for i in range(len(poly)):
+        x0, y0 = poly[i]
+        x1, y1 = poly[(i + 1) % len(poly)]
+        if y0 == y1:
+            continue
+        crosses = (y0 > y) != (y1 > y)
+        inside ^= crosses & (x < (x1 - x0) * (y - y0) / (y1 - y0) + x0)
+    return inside
+
+
 def point_in_polygon(p: np.ndarray, poly: np.ndarray) -> bool:
     """Whether ``p`` lies inside the polygon ``(K, 2)`` (even-odd rule)."""
-    x, y = float(p[0]), float(p[1])
-    inside = False
-    n = len(poly)
-    for i in range(n):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % n]
-        if (y0 > y) != (y1 > y) and x < (x1 - x0) * (y - y0) / (y1 - y0) + x0:
-            inside = not inside
-    return inside
+    return bool(points_in_polygon(np.asarray(p)[None, :], poly)[0])
 
 
 def placed(point: np.ndarray) -> dict[str, float]:

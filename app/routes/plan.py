@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from app.analysis.geometry2d import points_in_polygon
 from app.config import RoutesConfig
 from app.routes.floormap import HAZARD, OBSTACLE, UNKNOWN, FloorMap, distance_to, sampling_gaps
 
@@ -204,7 +205,7 @@ class Planner:
         for poly in hazard_regions:
             if len(poly) < 3:
                 continue
-            inside = _in_polygon(centres, np.asarray(poly, dtype=np.float64)).reshape(
+            inside = points_in_polygon(centres, np.asarray(poly, dtype=np.float64)).reshape(
                 cells.shape)
             cells[inside & (cells != OBSTACLE) & (self._from_start > cfg.start_radius_m)] = HAZARD
         self.map = FloorMap(cells, floor_map.resolution, floor_map.origin)
@@ -404,20 +405,6 @@ class Planner:
                             through_unknown=RANK_UNKNOWN in seg_ranks,
                             through_hazard=RANK_HAZARD in seg_ranks))
         return tuple(legs)
-
-
-def _in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Even-odd test of ``(N, 2)`` points against one polygon (vectorised over points)."""
-    x, y = pts[:, 0], pts[:, 1]
-    inside = np.zeros(len(pts), dtype=bool)
-    for i in range(len(poly)):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % len(poly)]
-        if y0 == y1:
-            continue
-        crosses = (y0 > y) != (y1 > y)
-        inside ^= crosses & (x < (x1 - x0) * (y - y0) / (y1 - y0) + x0)
-    return inside
 
 
 def _segment_clear(obstacles: np.ndarray, a: tuple[float, float], b: tuple[float, float],

@@ -15,7 +15,12 @@ from typing import Any
 
 import numpy as np
 
-from app.analysis.geometry2d import nearest_in_polygon, nearest_on_segment, placed
+from app.analysis.geometry2d import (
+    nearest_in_polygon,
+    nearest_on_segment,
+    placed,
+    points_in_polygon,
+)
 from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
 from app.config import AnalysisConfig
 from app.sim.meshes import surface_height, wall_frame
@@ -186,21 +191,6 @@ def true_map(sim: Simulator, cfg: AnalysisConfig, hazards: list[dict[str, Any]],
         poly = np.array(h["region"])
         if len(poly) < 3:
             continue
-        inside_poly = _points_in_polygon(centres, poly).reshape(spec.shape)
+        inside_poly = points_in_polygon(centres, poly).reshape(spec.shape)
         cells[inside_poly] = HAZARD
     return cells
-
-
-def _points_in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Vectorised even-odd test of ``(N, 2)`` points against one polygon."""
-    x, y = pts[:, 0], pts[:, 1]
-    inside = np.zeros(len(pts), dtype=bool)
-    for i in range(len(poly)):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % len(poly)]
-        if y0 == y1:
-            continue
-        crosses = (y0 > y) != (y1 > y)
-        xint = (x1 - x0) * (y - y0) / (y1 - y0) + x0
-        inside ^= crosses & (x < xint)
-    return inside
