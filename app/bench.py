@@ -101,7 +101,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     results = []
     for n in args.points:
         runs = args.runs if n <= 2_000_000 else min(args.runs, 3)
-        print(f"Benchmarking about {n:,} points, {runs} runs ...", file=sys.stderr)
+        print(f"Benchmarking about {n:,} points, {runs} run{'s' if runs != 1 else ''}",
+              file=sys.stderr)
         results.append(bench_size(config, args.scene, n, runs))
     speech = None
     if not args.no_speech:
@@ -121,16 +122,21 @@ def run(config: Config, args: argparse.Namespace) -> int:
               "analysis": results, "speech": speech}
     for r in results:
         m = r["median_ms"]
-        steps = ", ".join(f"{k} {v:.1f}" for k, v in m.items()
+        steps = ", ".join(f"{k.replace('_', ' ')} {v:.1f}" for k, v in m.items()
                           if k not in ("total", "wall_clock"))
         print(f"{r['points']:,} points ({r['downsampled']:,} after downsampling, "
-              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds (the paper's "
-              f"pipeline alone {r['engine_median_ms']:.1f}); {steps}; "
-              f"{r['points_per_second']:,} points a second; peak traced memory "
-              f"{r['peak_traced_mb']} megabytes")
-    if speech:
-        print("Speech: " + ", ".join(f"{k} {v}" for k, v in speech.items()
-                                     if isinstance(v, int | float | str)))
+              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds, the paper's "
+              f"pipeline alone {r['engine_median_ms']:.1f} milliseconds; median milliseconds "
+              f"per step: {steps}; {r['points_per_second']:,} points a second; peak traced "
+              f"memory {r['peak_traced_mb']} megabytes")
+    if speech and speech.get("available"):
+        print(f"Speech, written to a pipe (no sound card here): request to first audio "
+              f"{speech['first_audio_ms']:.1f} milliseconds (target under "
+              f"{speech['target_first_audio_ms']:.0f}), urgent warning to the interrupted "
+              f"speech stopping {speech['interrupt_ms']:.1f} milliseconds (target under "
+              f"{speech['target_interrupt_ms']:.0f}), medians of {speech['runs']} runs")
+    elif speech is not None:
+        print("Speech: espeak-ng is not installed, so there are no speech figures")
     print(f"Process peak memory: {report['process_peak_rss_mb']} megabytes")
     try:
         with open(args.out, "w", encoding="utf-8") as fh:

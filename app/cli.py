@@ -106,8 +106,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
+    # a warning is one plain line, like every other message; --debug says where it came from
     logging.basicConfig(level=logging.DEBUG if debug else logging.WARNING, stream=sys.stderr,
-                        format="%(levelname)s %(name)s: %(message)s")
+                        format="%(levelname)s %(name)s: %(message)s" if debug
+                        else "guidedog: %(message)s")
     try:
         parser = build_parser()
         args = parser.parse_args(argv)

@@ -175,6 +175,17 @@ def _expected_points(header: dict[str, str]) -> int | None:
         return None
 
 
+def check_writable(path: str | Path) -> None:
+    """Raise CloudError unless a file can be written at ``path`` (its folder exists and is
+    writable, and it is not a folder itself)."""
+    p = Path(path)
+    folder = p.parent if str(p.parent) else Path(".")
+    if not folder.is_dir():
+        raise CloudError(f"{p}: the folder {folder} does not exist; expected a writable path")
+    if p.is_dir() or not os.access(folder, os.W_OK):
+        raise CloudError(f"{p}: cannot write there; expected a writable file path")
+
+
 def write_cloud(path: str | Path, points: np.ndarray) -> None:
     """Write ``(N, 3)`` points as PLY (binary), PCD (binary), XYZ or NPY by extension.
 
@@ -183,6 +194,7 @@ def write_cloud(path: str | Path, points: np.ndarray) -> None:
     """
     p = Path(path)
     ext = _fmt(p)
+    check_writable(p)
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     tmp = p.with_name(f".{p.name}.part{ext}")
     try:

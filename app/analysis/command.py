@@ -72,10 +72,6 @@ def run(config: Config, args: argparse.Namespace) -> int:
                 fh.write(text + "\n")
         except OSError as exc:
             raise InputError(f"--out {args.out}: cannot write it ({exc.strerror})") from None
-    if args.map:
-        if result.grid is None:
-            raise InputError(f"--map {args.map}: no floor was found, so there is no map")
-        write_png(args.map, result.grid)
     if args.json:
         sys.stdout.write(text + "\n")
     else:
@@ -83,4 +79,10 @@ def run(config: Config, args: argparse.Namespace) -> int:
 
         for line in summary_lines(model, Phraser.from_config(config.speech)):
             print(line)
+    if args.map:
+        if result.grid is None:
+            sys.stdout.flush()
+            raise InputError(f"--map {args.map}: no floor was found, so there is no map "
+                             "(the model was still printed)")
+        write_png(args.map, result.grid)
     return 0

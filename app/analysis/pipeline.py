@@ -87,7 +87,9 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         return now
 
     t = time.perf_counter()
-    down, voxel = downsample(points, cfg)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    down, voxel = downsample(points, cfg) if len(points) else (np.zeros((0, 3)),
+                                                              cfg.voxel_size_m)
     t = lap("downsample", t)
 
     up0 = up_hint([], cfg, gravity)

@@ -150,6 +150,8 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
     n = len(points)
     alive = np.ones(n, dtype=bool) if candidates is None else candidates.copy()
     need = max(cfg.min_plane_points, int(cfg.min_plane_fraction * n), 3)
+    if alive.sum() < need:
+        return []
     cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) if cfg.ransac_method == "local" \
         else None
     planes: list[Plane] = []

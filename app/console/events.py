@@ -39,15 +39,22 @@ def speech_listener(sink: Callable[..., None]) -> Callable[[SpeechEvent], None]:
         The listener for ``make_speaker(..., listener=...)``.
     """
     def listen(event: SpeechEvent) -> None:
+        # the log's priorities are urgent / warning / info / browse (trial-log.md): progress
+        # messages are logged as info, their own category kept beside
+        priority = LOG_PRIORITY.get(event.priority, event.priority)
+        extra = {"category": event.priority} if priority != event.priority else {}
         if event.kind == "start":
-            sink("speech", text=event.text, priority=event.priority, interrupted=False)
+            sink("speech", text=event.text, priority=priority, interrupted=False, **extra)
         elif event.kind == "end":
-            sink("speech_end", text=event.text, priority=event.priority,
-                 completed=bool(event.completed))
+            sink("speech_end", text=event.text, priority=priority,
+                 completed=bool(event.completed), **extra)
         elif event.kind == "dropped":
-            sink("speech_dropped", text=event.text, priority=event.priority,
-                 reason=event.reason)
+            sink("speech_dropped", text=event.text, priority=priority,
+                 reason=event.reason, **extra)
     return listen
+
+
+LOG_PRIORITY = {"progress": "info"}
 
 
 def _plain(value: Any) -> Any:

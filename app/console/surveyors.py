@@ -83,7 +83,13 @@ class SourceSurveyor:
         elif self.kind == "file":
             self.name = resolve_path(source).name
         else:
-            self.name = config.sources.laser_port or "scanner"
+            if not config.sources.laser_port or not config.sources.servo_port:
+                from app.errors import InputError
+
+                raise InputError("scanner: no ports configured; expected sources.laser_port "
+                                 "and sources.servo_port in the configuration (see guidedog "
+                                 "devices)")
+            self.name = config.sources.laser_port
 
     def survey(self, seed: int, progress: Progress | None = None) -> Survey:
         """Scan (simulated from the user's pose, read, or live), then analyse."""

@@ -107,7 +107,7 @@ def lines_for(s: dict[str, Any]) -> list[str]:
 def run(config: Config, args: argparse.Namespace) -> int:
     per_scene = []
     for k, path in enumerate(args.scenes, 1):
-        if not config.quiet and not args.json:
+        if not config.quiet and not args.json and len(args.scenes) > 1:
             print(f"Evaluating {k} of {len(args.scenes)}: {path}", file=sys.stderr)
         per_scene.append(evaluate_scene(path, config))
     total = totals(per_scene)
@@ -120,9 +120,13 @@ def run(config: Config, args: argparse.Namespace) -> int:
             print(line)
     t = total
     print(f"Total over {t['scenes']} scenes:")
-    print(f"  floor found in {t['floor']['found']}, largest height error "
-          f"{t['floor']['max_height_error_m']} metres, largest normal error "
-          f"{t['floor']['max_normal_error_deg']} degrees")
+    f = t["floor"]
+    if f["found"]:
+        print(f"  floor found in {f['found']} of {t['scenes']}, largest height error "
+              f"{100 * f['max_height_error_m']:.1f} centimetres, largest normal error "
+              f"{f['max_normal_error_deg']:.2f} degrees")
+    else:
+        print(f"  floor found in none of {t['scenes']}")
     for key in ("walls", "doors", "windows", "hazards", "objects"):
         a = t[key]
         extra = ""
@@ -135,6 +139,11 @@ def run(config: Config, args: argparse.Namespace) -> int:
                      f"{len(a.get('missed_drops', []))}")
         print(f"  {key} found: {_pct(a.get('found', 0), a.get('true', 0))}{extra}")
     g = t["grid"]
-    print(f"  map: lowest obstacle recall {g['min_obstacle_recall']}, lowest walkable recall "
-          f"{g['min_walkable_recall']}, lowest walkable precision {g['min_walkable_precision']}")
+
+    def pc(v: float | None) -> str:
+        return "none" if v is None else f"{100 * v:.1f} percent"
+
+    print(f"  map: lowest obstacle recall {pc(g['min_obstacle_recall'])}, lowest walkable "
+          f"recall {pc(g['min_walkable_recall'])}, lowest walkable precision "
+          f"{pc(g['min_walkable_precision'])}")
     return 0

@@ -9,6 +9,8 @@ Matching rules (also printed by ``guidedog evaluate --help``):
   directions within 5 degrees, and the found segment covering at least half of the seen part.
 - doors, windows: found when a found one's centre is within 0.5 metres of the true centre;
   a door's state is right when it equals the true state.
+- what is scored: the hazards and objects the scanner can see at all (an ideal return in the
+  hazard's region, on the object); the others are listed as unseen, not counted.
 - hazards: a true hazard whose region is within 6 metres is found when a found hazard of the
   same family (down: step_down, stairs_down, drop_off; up: step_up, stairs_up; ramp: ramp_up,
   ramp_down; low_obstacle; overhang) has its position within 0.5 metres of the true region.
@@ -96,7 +98,9 @@ def score_openings(found: list[dict], true: list[dict], with_state: bool) -> dic
 
 
 def score_hazards(found: list[dict], true: list[dict], objects: list[dict]) -> dict[str, Any]:
-    targets = [t for t in true if t["distance"] <= HAZARD_RANGE_M]
+    targets = [t for t in true if t["distance"] <= HAZARD_RANGE_M and t.get("seen", True)]
+    unseen = [t["id"] for t in true if t["distance"] <= HAZARD_RANGE_M
+              and not t.get("seen", True)]
     hit, missed, missed_down = 0, [], []
     for t in targets:
         fam = FAMILY[t["type"]]
@@ -117,10 +121,13 @@ def score_hazards(found: list[dict], true: list[dict], objects: list[dict]) -> d
         if not (near_true or near_obj):
             false.append(f"{f['id']} ({f['type']})")
     return {"true": len(targets), "found": hit, "detected": len(found), "false": len(false),
-            "missed": missed, "missed_drops": missed_down, "false_items": false}
+            "missed": missed, "missed_drops": missed_down, "false_items": false,
+            "unseen": unseen}
 
 
 def score_objects(found: list[dict], true: list[dict]) -> dict[str, Any]:
+    unseen = [t["id"] for t in true if not t.get("seen", True)]
+    true = [t for t in true if t.get("seen", True)]
     pairs = []
     for ti, t in enumerate(true):
         reach = max(0.5, math.hypot(*t["size"][:2]) / 2)
@@ -143,7 +150,8 @@ def score_objects(found: list[dict], true: list[dict]) -> dict[str, Any]:
         confusion[t["class"]][got] += 1
         right += got == t["class"]
     return {"true": len(true), "found": len(t_used), "class_right": right,
-            "detected": len(found), "false": len(found) - len(f_used), "confusion": confusion}
+            "detected": len(found), "false": len(found) - len(f_used), "confusion": confusion,
+            "unseen": unseen}
 
 
 def score_grid(model: dict[str, Any], true_cells: np.ndarray, spec: GridSpec) -> dict[str, Any]:

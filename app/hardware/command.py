@@ -42,7 +42,7 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
     p = subparsers.add_parser(
         "scan", parents=[common], help="sweep the real scanner once and write the cloud",
         description="Turn the servo 180 degrees while the laser streams, assemble the "
-                    "sensor-frame cloud and write it (.npy or .xyz). A device that does not "
+                    "sensor-frame cloud and write it (.ply .pcd .xyz .npy). A device that does not "
                     "answer: exit status 3 and no file.")
     p.add_argument("--laser", metavar="PORT", help="laser port (default: sources.laser_port)")
     p.add_argument("--servo", metavar="PORT", help="servo port (default: sources.servo_port)")

@@ -182,7 +182,7 @@ def surface_height(feature: FloorFeature | None, x: np.ndarray, y: np.ndarray) -
     return -k * feature.rise
 
 
-FLOOR_LABEL = {"step": "step", "drop_off": "drop_off", "ramp": "ramp", "stairs_down": "stairs"}
+FLOOR_LABEL = {"step": "step", "drop_off": "floor", "ramp": "ramp", "stairs_down": "stairs"}
 
 
 def floor_bounds(scene: Scene) -> tuple[float, float, float, float]:

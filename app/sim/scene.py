@@ -401,6 +401,9 @@ def parse_scene(data: Any, path: str) -> Scene:
     if any(abs(t) > 20 for t in scanner.tilt):
         s.fail(f"{list(scanner.tilt)}: expected pitch and roll within 20 degrees", "tilt")
     room = _room(path, top.data["room"]) if top.data.get("room") is not None else None
+    if room is not None and not _inside(scanner.position, room.outline):
+        s.fail(f"{list(scanner.position)} is outside the room's outline; expected the scanner "
+               "inside the room", "position")
     if room is not None and scanner.height >= room.height:
         s.fail(f"{scanner.height} is not below the ceiling ({room.height}); expected a lower "
                "scanner", "height")
@@ -413,6 +416,15 @@ def parse_scene(data: Any, path: str) -> Scene:
                  description=top.text("description", ""), path=path, scanner=scanner,
                  ground=top.number("ground", 30.0, lo=1.0, hi=200.0), room=room,
                  openings=openings, floor=feats, objects=objs, extra=extra)
+
+
+def _inside(p: tuple[float, float], poly: tuple[tuple[float, float], ...]) -> bool:
+    x, y = p
+    inside = False
+    for (x0, y0), (x1, y1) in zip(poly, poly[1:] + poly[:1], strict=True):
+        if (y0 > y) != (y1 > y) and x < (x1 - x0) * (y - y0) / (y1 - y0) + x0:
+            inside = not inside
+    return inside
 
 
 def _check_overlaps(path: str, openings: tuple[Opening, ...]) -> None:
@@ -438,6 +450,8 @@ def load_scene(path: str | Path, reader: Callable[[Path], str] | None = None) ->
         SceneError: the file is missing, not YAML, or not a valid scene (one line).
     """
     p = Path(path)
+    if p.suffix.lower() not in (".yaml", ".yml"):
+        raise SceneError(f"{p}: not a scene file; expected a scenes/*.yaml file")
     try:
         text = reader(p) if reader else p.read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -98,6 +98,15 @@ class Simulator:
         t = hit["t_hit"].numpy().astype(np.float64).reshape(shape)
         ids = hit["geometry_ids"].numpy().astype(np.int64).reshape(shape)
         ids[ids >= len(self.parts)] = len(self.parts)
+        if self.scene.room is None:
+            # outdoors the ground is a disc of radius ``ground`` around the scanner's place
+            with np.errstate(invalid="ignore"):
+                at = rays[..., :2] + rays[..., 3:5] * t[..., None]
+            far = np.hypot(at[..., 0] - self.scene.scanner.position[0],
+                           at[..., 1] - self.scene.scanner.position[1]) > self.scene.ground
+            gone = far & np.isfinite(t)
+            t[gone] = np.inf
+            ids[gone] = len(self.parts)
         return t, ids
 
     def line_ranges(self, phi_deg: np.ndarray) -> np.ndarray:

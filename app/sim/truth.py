@@ -156,6 +156,14 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
                             "position": [_r(near[0]), _r(near[1])],
                             "region": [[_r(x), _r(y)] for x, y in poly],
                             "height": _r(o.size[2]), **placed(near), "feature": o.cls})
+    # what the scanner can see at all: a hazard with an ideal return in its region, an object
+    # with one on it (evaluate scores only these; the rest are listed as unseen)
+    hits_xy = frame.xy(hits[:, :2])
+    for h in hazards:
+        poly = np.array(h["region"])
+        h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
+    for k, o in enumerate(objects):
+        o["seen"] = bool((instance == f"object-{k}").any())
     rot, _ = pose_matrix(pose)
     normal_sensor = rot.T @ np.array([0.0, 0.0, 1.0])
     return {"walls": walls, "doors": doors, "windows": windows, "hazards": hazards,

@@ -419,8 +419,8 @@ class TrialRunner:
                                   f"{have}")
         self._task = _Task(a["name"], a["near"], a["within"], target, recorder.now(),
                            recorder.size(), step.number, list(a["said"]), len(self.said))
-        recorder("task_start", name=a["name"], near=a["near"], within=a["within"],
-                 said=a["said"] or None,
+        recorder("task_start", name=a["name"], duration_s=0.0, keys=0, near=a["near"],
+                 within=a["within"], said=a["said"] or None,
                  target=None if target is None else [round(v, 3) for v in target],
                  step=step.number)
 

@@ -57,8 +57,10 @@ def _medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np
 
 
 def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
-           min_share: float = 0.06) -> list[float]:
-    """Distinct surface levels among per-cell heights: weighted medians of tight groups."""
+           min_share: float = 0.06, min_cells: int | None = None) -> list[float]:
+    """Distinct surface levels among per-cell heights: weighted medians of tight groups that
+    hold ``min_share`` of the weight or at least ``min_cells`` cells (a small deep well in a
+    large sunken floor is a level of its own)."""
     if len(values) == 0:
         return []
     order = np.argsort(values)
@@ -68,7 +70,7 @@ def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
     total = w.sum()
     for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(v)], strict=True):
         share = w[a:b].sum() / total
-        if share >= min_share and b - a >= 2:
+        if (share >= min_share and b - a >= 2) or (min_cells is not None and b - a >= min_cells):
             cw = np.cumsum(w[a:b])
             out.append(float(v[a:b][np.searchsorted(cw, cw[-1] / 2)]))
     return out
@@ -164,7 +166,8 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         use = idx[sd_below[idx] < FLAT_SD_M]          # horizontal surfaces only, no faces
         if len(use) < 2:
             continue
-        lv = sorted(levels(med_below[use], n_below[use].astype(float)), reverse=True)
+        lv = sorted(levels(med_below[use], n_below[use].astype(float), min_cells=6),
+                    reverse=True)
         if not lv or abs(lv[0]) < MIN_STEP_M:
             continue
         if not touches and (abs(lv[-1]) < DEEP_M or region.sum() < 10):
@@ -175,10 +178,18 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             steps, rise = st
             found.append(FloorHazard("stairs_down", cells, -steps * rise,
                                      {"steps": steps, "rise": round(rise, 3)}))
-        elif abs(lv[-1]) <= MAX_STEP_UP_M:
-            found.append(FloorHazard("step_down", cells, lv[-1], {}))
+        elif len(lv) >= 2 and lv[0] - lv[-1] >= MIN_STEP_M:
+            # a lower floor with a deeper drop in it (a sunken area with a stairwell): one
+            # hazard at each edge, each as deep as its own level
+            med = med_below.reshape(spec.shape)
+            deep = region & (med < lv[0] - 0.05)
+            shallow = np.concatenate([np.argwhere(region & ~deep),
+                                      _edge_cells(region, walkable, spec)])
+            found.append(FloorHazard(_down_type(lv[0]), shallow, lv[0], {}))
+            found.append(FloorHazard(_down_type(lv[-1]), np.argwhere(deep), lv[-1],
+                                     {"below": round(lv[0], 3)}))
         else:
-            found.append(FloorHazard("drop_off", cells, lv[-1], {}))
+            found.append(FloorHazard(_down_type(lv[-1]), cells, lv[-1], {}))
         claimed[cells[:, 0], cells[:, 1]] = True
 
     found = _merge_lower(found, spec.shape)
@@ -227,6 +238,11 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
 
 
+def _down_type(height: float) -> str:
+    """A step down up to MAX_STEP_UP_M deep, deeper a drop-off."""
+    return "step_down" if abs(height) <= MAX_STEP_UP_M else "drop_off"
+
+
 def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[FloorHazard]:
     """One hazard for one edge: lower regions within a metre of each other are merged (the
     more dangerous type and the deeper height win)."""
@@ -238,7 +254,9 @@ def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[Floor
         mask[h.cells[:, 0], h.cells[:, 1]] = True
         near = grow(mask, 10)
         for m in merged:
-            if near[m.cells[:, 0], m.cells[:, 1]].any():
+            alike = abs(m.height - h.height) <= 0.08 or m.extra.get("possible") \
+                or h.extra.get("possible")
+            if alike and near[m.cells[:, 0], m.cells[:, 1]].any():
                 m.cells = np.unique(np.concatenate([m.cells, h.cells]), axis=0)
                 if DOWN_RANK[h.type] > DOWN_RANK[m.type]:
                     m.type, m.extra = h.type, h.extra

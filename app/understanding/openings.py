@@ -27,6 +27,7 @@ DENSE = 0.6                 # share of wall seen on each side of an opening
 DOOR_WIDTH = (0.6, 1.6)
 WINDOW_WIDTH = (0.4, 3.5)
 DOOR_TOP_M = 1.8
+MAX_RANGE_M = 12.0
 MIN_SILL_M = 0.3
 MIN_PANE_M = 0.5
 
@@ -85,6 +86,9 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if not _framed(seen, a0, a1):
                 continue                     # not framed by wall on both sides
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
+            centre = -w.offset * w.normal + (s0 + s1) / 2 * w.direction
+            if float(np.hypot(*centre)) > MAX_RANGE_M:
+                continue                     # too sparse that far to tell a door from a gap
             state = _door_state(zbuf, w, s, d, z, s0, s1)
             if state is not None:
                 doors.append(_item(w, (s0 + s1) / 2, width, wall_id, state=state))
