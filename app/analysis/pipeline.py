@@ -12,6 +12,7 @@ quicker warnings): RANSAC looks only below the scanner and stops at the first fl
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -27,6 +28,7 @@ from app.analysis.walls import WallSegment, wall_items, wall_segments
 from app.config import AnalysisConfig
 
 SCHEMA = "guidedog.scene-model/1"
+UP_SEARCH_DEG = 20.0      # how far off level the floor is looked for before "up" is known
 
 
 @dataclass
@@ -98,14 +100,25 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     if fast:
         candidates = down @ up0 < -cfg.min_sensor_height_m
 
+        wide_fast = dataclasses.replace(
+            cfg, horizontal_tolerance_deg=max(cfg.horizontal_tolerance_deg, UP_SEARCH_DEG))
+
         def done(found: list[Plane]) -> bool:
-            return assign_roles(down, found, up_hint(found, cfg, gravity), cfg)[1] is not None
+            return assign_roles(down, found, up_hint(found, cfg, gravity),
+                                wide_fast)[1] is not None
     planes = detect_planes(down, cfg, cfg.seed, done=done, candidates=candidates)
     for k, p in enumerate(planes, 1):
         timings[f"plane_{k}"] = round(p.ms, 3)
     t = lap("planes", t)
 
     up = up_hint(planes, cfg, gravity)
+    # A scanner may stand well off level: a first look with a wide tolerance finds the floor
+    # and sets "up" from it, then the roles are given with the configured tolerances.
+    wide = dataclasses.replace(cfg, horizontal_tolerance_deg=max(cfg.horizontal_tolerance_deg,
+                                                                 UP_SEARCH_DEG))
+    first = assign_roles(down, planes, up, wide)[1]
+    if first is not None:
+        up = first.normal
     roles, floor, ceiling = assign_roles(down, planes, up, cfg)
     frame = user_frame(floor) if floor is not None else None
     t = lap("floor", t)

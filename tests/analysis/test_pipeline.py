@@ -115,3 +115,23 @@ def test_gravity_vector_finds_up_in_a_rotated_cloud(config):
     model = analyze(turned, config.analysis, source={"kind": "file", "name": "t"},
                     gravity=rot @ np.array([0, 0, -1.0])).model
     assert abs(model["sensor_height"] - 0.75) < 0.02
+
+
+@pytest.mark.parametrize("tilt", [(10.0, 0.0), (12.0, -6.0), (0.0, 15.0)])
+def test_a_scanner_well_off_level_still_finds_its_floor(config, tilt):
+    import dataclasses
+
+    from app.sim.simulator import pose_matrix
+    from tests.conftest import simulator
+
+    sim = simulator(scene_path("seminar_room"))
+    tilted = sim.with_pose(dataclasses.replace(sim.pose, tilt=tilt))
+    model = analyze(tilted.scan(seed=0).points, config.analysis,
+                    source={"kind": "scene", "name": "tilted"}).model
+    assert model["floor"]["kind"] == "floor"
+    assert abs(model["sensor_height"] - 0.75) < 0.02
+    rot, _ = pose_matrix(tilted.pose)
+    true_up = rot.T @ np.array([0.0, 0.0, 1.0])
+    angle = np.degrees(np.arccos(np.clip(np.dot(model["floor"]["normal_sensor"], true_up), -1, 1)))
+    assert angle < 1.0
+    assert len(model["walls"]) >= 4
