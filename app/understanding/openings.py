@@ -57,7 +57,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         face = np.abs(d) < 0.05
         if face.sum() >= 20:                   # measure from the face itself: the fitted line
             d = d - float(np.median(d[face]))  # may lean toward a recessed door's leaf
-        lo, hi = w.s0 - 0.1, w.s1 + 0.1
+        lo, hi = w.s0 - 1.0, w.s1 + 1.0      # an opening may reach past the seen ends
         nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
         col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
         along = (s >= lo) & (s <= hi)
@@ -79,19 +79,31 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         door_col = (occ[:, 2:int(DOOR_TOP_M * 10)].sum(axis=1) <= 2) & ~filled
         low_wall = occ[:, 1:6].any(axis=1)
         wall_id = f"wall-{k + 1}"
+        candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
             width = (a1 - a0) * BIN_M
             if not DOOR_WIDTH[0] <= width <= DOOR_WIDTH[1]:
                 continue
-            if not _framed(seen, a0, a1):
-                continue                     # not framed by wall on both sides
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
+            if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
+                continue                     # beyond the seen wall: no opening of it
+            if not _framed(seen, a0, a1, zbuf, w, lo):
+                continue                     # not framed by wall on both sides
             centre = -w.offset * w.normal + (s0 + s1) / 2 * w.direction
             if float(np.hypot(*centre)) > MAX_RANGE_M:
                 continue                     # too sparse that far to tell a door from a gap
             state = _door_state(zbuf, w, s, d, z, s0, s1)
             if state is not None:
-                doors.append(_item(w, (s0 + s1) / 2, width, wall_id, state=state))
+                candidates.append((s0, s1, _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M),
+                                   _item(w, (s0 + s1) / 2, width, wall_id, state=state)))
+        # an open leaf's shadow beside its opening is no second door: of two openings that
+        # share a jamb the one the beams go through more is kept
+        candidates.sort(key=lambda c: -c[2])
+        kept: list[tuple[float, float, float, dict]] = []
+        for c in candidates:
+            if all(c[0] > k[1] + 0.15 or c[1] < k[0] - 0.15 for k in kept):
+                kept.append(c)
+        doors += [c[3] for c in kept]
         # windows: wall below a sill, then nothing for at least MIN_PANE_M
         win_col = np.zeros(nb, dtype=bool)
         sill = np.full(nb, np.nan)
@@ -108,8 +120,10 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if not WINDOW_WIDTH[0] <= width <= WINDOW_WIDTH[1]:
                 continue
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
+            if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
+                continue
             height = float(np.nanmedian(sill[a0:a1]))
-            if not _framed(seen, a0, a1) or _through(zbuf, w, s0, s1, height + 0.1,
+            if not _framed(seen, a0, a1, zbuf, w, lo) or _through(zbuf, w, s0, s1, height + 0.1,
                                                       height + MIN_PANE_M) < 0.6:
                 continue
             windows.append(_item(w, (s0 + s1) / 2, width, wall_id,
@@ -128,9 +142,19 @@ def _item(w: WallSegment, s: float, width: float, wall_id: str, **extra: Any) ->
             "width": round(float(width), 2), **placed(c), **extra}
 
 
-def _framed(seen: np.ndarray, a0: int, a1: int, n: int = 10) -> bool:
-    """Whether wall is seen on both sides of the columns ``a0 .. a1``."""
-    return bool(seen[max(a0 - n, 0):a0].any() and seen[a1:a1 + n].any())
+def _framed(seen: np.ndarray, a0: int, a1: int, zbuf: ZBuffer, w: WallSegment, lo: float,
+            n: int = 10) -> bool:
+    """Whether the columns ``a0 .. a1`` have wall on both sides: seen, or hidden from the
+    scanner by something standing in front of it (the wall goes on behind a shelf)."""
+    def side(c0: int, c1: int) -> bool:
+        if seen[max(c0, 0):max(c1, 0)].any():
+            return True
+        s_lo, s_hi = lo + c0 * BIN_M, lo + c1 * BIN_M
+        ss, zz = np.meshgrid(np.linspace(s_lo, s_hi, 4), (0.6, 1.2))
+        xy = -w.offset * w.normal + ss.reshape(-1, 1) * w.direction
+        return float(np.mean(zbuf.blocked(np.column_stack([xy, zz.ravel()]),
+                                          margin=0.12))) >= 0.5
+    return side(a0 - n, a0) and side(a1, a1 + n)
 
 
 def _targets(w: WallSegment, s0: float, s1: float, z0: float, z1: float) -> np.ndarray:
@@ -159,6 +183,13 @@ def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: 
     leaf_bins = np.unique(key[behind])
     if len(leaf_bins) >= 5 and len(leaf_bins) >= 0.7 * len(bins):
         return "closed"
-    if _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M) >= 0.6:
+    through = _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M)
+    if through >= 0.6:
+        return "open"
+    # an open leaf turned into the room hides part of its own opening: it stands at a jamb,
+    # in front of the wall, door-high
+    turned = ((np.abs(s - s0) < 0.12) | (np.abs(s - s1) < 0.12)) & (d > 0.1) & (d < 1.3) \
+        & (z > 0.3) & (z < 1.9)
+    if through >= 0.3 and turned.sum() >= 10:
         return "open"
     return None
