@@ -30,6 +30,9 @@ from app.sim.simulator import Simulator, pose_matrix
 LOW_OBSTACLE_MAX_M = 0.35        # an object up to this high is also a low-obstacle hazard
 FLOOR_LABELS = ("floor",)
 SURFACE_LABELS = ("floor", "stairs", "step", "ramp", "drop_off", "ceiling")
+GROUND_LABELS = ("floor", "stairs", "step", "ramp", "drop_off")
+OBJECT_LIKE = ("box", "bin", "chair", "table", "desk", "sofa", "cupboard", "shelf", "lamp",
+               "person", "pole", "bench")
 
 
 class TruthFrame:
@@ -158,10 +161,14 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
                             "height": _r(o.size[2]), **placed(near), "feature": o.cls})
     # what the scanner can see at all: a hazard with an ideal return in its region, an object
     # with one on it (evaluate scores only these; the rest are listed as unseen)
-    hits_xy = frame.xy(hits[:, :2])
+    ground = np.isin(sim.labels[part], GROUND_LABELS)       # returns from the floor's surfaces
+    hits_xy = frame.xy(hits[ground, :2])
     for h in hazards:
         poly = np.array(h["region"])
-        h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
+        if h["feature"] in ("cable", *OBJECT_LIKE):
+            h["seen"] = True                                   # judged as its object is
+        else:
+            h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
     for k, o in enumerate(objects):
         o["seen"] = bool((instance == f"object-{k}").any())
     rot, _ = pose_matrix(pose)

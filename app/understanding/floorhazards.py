@@ -222,9 +222,10 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                                      {"steps": steps, "rise": round(rise, 3)}))
             claimed |= region
             raised_top[region] = steps * rise
-        elif len(lv) == 1 and lv[0] <= MAX_STEP_UP_M:
-            top = med_up[idx]
-            if np.mean(np.abs(top - lv[0]) < 0.05) >= 0.8:
+        elif lv and lv[0] <= MAX_STEP_UP_M:
+            # a platform: most of the region at its lowest level (things may stand on it)
+            on_top = np.abs(med_up[idx] - lv[0]) < 0.05
+            if np.mean(on_top) >= 0.6:
                 found.append(FloorHazard("step_up", cells, lv[0], {}))
                 claimed |= region
                 raised_top[region] = lv[0]

@@ -315,7 +315,7 @@ def _object_item(members: np.ndarray, s: Shape,
             "size": [round(length, 2), round(width, 2), round(s.height, 2)],
             "yaw_deg": round(yaw, 1), "confidence": conf, **placed(near)}
     hazards = []
-    if s.height <= LOW_OBSTACLE_M and cls in ("box", "bin", "unknown"):
+    if s.height <= LOW_OBSTACLE_M:                  # anything under the knee trips
         hazards.append(("low_obstacle", corners, s.height, {"object_class": cls}, None))
     if cls in ("table", "desk") and s.height >= OVERHANG_MIN_M:
         hazards.append(("overhang", corners, s.height, {"object_class": cls}, None))
