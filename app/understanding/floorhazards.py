@@ -98,12 +98,15 @@ def _stairs(lv: list[float]) -> tuple[int, float] | None:
     return int(round(abs(lv[-1]) / rise)), rise
 
 
-def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec) -> np.ndarray:
+def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec,
+                cells_grid: np.ndarray | None = None) -> np.ndarray:
     """The unknown cells between the user's floor and a lower region: where the floor ends.
 
     Along the line from the user to each of the region's nearest cells, the cells after the
     last walkable one belong to the hazard, so that its nearest point is the floor's edge.
     """
+    if cells_grid is None:
+        cells_grid = np.where(walkable, WALKABLE, UNKNOWN).astype(np.uint8)
     cells = np.argwhere(region)
     gx, gy = spec.centers()
     d = np.hypot(gx[region], gy[region])
@@ -118,10 +121,13 @@ def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec) -> np.ndarray:
         cc = np.floor((x * t - spec.origin[0]) / res).astype(int)
         ok = (rr >= 0) & (rr < spec.shape[0]) & (cc >= 0) & (cc < spec.shape[1])
         rr, cc = rr[ok], cc[ok]
-        walk = walkable[rr, cc]
-        if not walk.any():
+        # back from the region toward the user, over unknown cells only: an obstacle or the
+        # floor on the way ends the edge's shadow
+        unknown = cells_grid[rr, cc] == UNKNOWN
+        stop = np.flatnonzero(~unknown[:-1])
+        if len(stop) == 0 or not walkable[rr[stop[-1]], cc[stop[-1]]]:
             continue
-        last = int(np.flatnonzero(walk)[-1])
+        last = int(stop[-1])
         seg = np.stack([rr[last + 1:], cc[last + 1:]], axis=1)
         if len(seg):
             out.append(seg)
@@ -172,7 +178,8 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             continue
         if not touches and (abs(lv[-1]) < DEEP_M or region.sum() < 10):
             continue
-        cells = np.concatenate([np.argwhere(region), _edge_cells(region, walkable, spec)])
+        edge = _edge_cells(region, walkable, spec, grid.cells)
+        cells = np.concatenate([np.argwhere(region), edge])
         st = _stairs(lv)
         if st is not None:
             steps, rise = st
@@ -183,8 +190,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             # hazard at each edge, each as deep as its own level
             med = med_below.reshape(spec.shape)
             deep = region & (med < lv[0] - 0.05)
-            shallow = np.concatenate([np.argwhere(region & ~deep),
-                                      _edge_cells(region, walkable, spec)])
+            shallow = np.concatenate([np.argwhere(region & ~deep), edge])
             found.append(FloorHazard(_down_type(lv[0]), shallow, lv[0], {}))
             found.append(FloorHazard(_down_type(lv[-1]), np.argwhere(deep), lv[-1],
                                      {"below": round(lv[0], 3)}))
