@@ -77,7 +77,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # a column is a door column when the wall is missing from 0.15 m to DOOR_TOP_M
         # (two stray bins allowed: a leaf's few returns can average onto the face)
         door_col = (occ[:, 2:int(DOOR_TOP_M * 10)].sum(axis=1) <= 2) & ~filled
-        low_wall = occ[:, 1:6].any(axis=1)
+        low_wall = occ[:, 1:9].any(axis=1)          # some wall below a sill
         wall_id = f"wall-{k + 1}"
         candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
@@ -115,7 +115,17 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 if bottom >= MIN_SILL_M:
                     win_col[c] = True
                     sill[c] = bottom
-        for a0, a1 in _runs(win_col):
+        # far away the beams fall between some columns: an empty column between window
+        # columns does not end the window
+        empty = ~(n > 0).reshape(nb, 30)[:, 1:19].any(axis=1)
+        panes: list[list[float]] = []
+        for a0, a1 in _runs(win_col | empty):
+            if win_col[a0:a1].mean() < 0.5:
+                continue
+            while a0 < a1 and not win_col[a0]:
+                a0 += 1
+            while a1 > a0 and not win_col[a1 - 1]:
+                a1 -= 1
             width = (a1 - a0) * BIN_M
             if not WINDOW_WIDTH[0] <= width <= WINDOW_WIDTH[1]:
                 continue
@@ -126,8 +136,19 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if not _framed(seen, a0, a1, zbuf, w, lo) or _through(zbuf, w, s0, s1, height + 0.1,
                                                       height + MIN_PANE_M) < 0.6:
                 continue
-            windows.append(_item(w, (s0 + s1) / 2, width, wall_id,
-                                 sill_height=round(height, 2)))
+            panes.append([s0, s1, height])
+        # one window seen in pieces (something in front hides a part) is one window
+        panes.sort()
+        merged: list[list[float]] = []
+        for p in panes:
+            if merged and p[0] - merged[-1][1] < 0.45 and abs(p[2] - merged[-1][2]) < 0.15:
+                merged[-1][1] = max(merged[-1][1], p[1])
+            else:
+                merged.append(list(p))
+        for s0, s1, height in merged:
+            if s1 - s0 <= WINDOW_WIDTH[1]:
+                windows.append(_item(w, (s0 + s1) / 2, s1 - s0, wall_id,
+                                     sill_height=round(height, 2)))
     for kind, items in (("door", doors), ("window", windows)):
         items.sort(key=lambda it: it["distance"])
         for i, it in enumerate(items, 1):
