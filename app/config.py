@@ -17,8 +17,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
-import yaml
-
 from app.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -174,18 +172,9 @@ class Config:
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such configuration file") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read it ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark else ""
-        raise ConfigError(f"{path}: not valid YAML{where}; expected a mapping of keys") from None
+    from app.yamlfile import read_yaml
+
+    data = read_yaml(path, ConfigError, what="configuration", expected="a mapping of keys")
     if data is None:
         return {}
     if not isinstance(data, dict):

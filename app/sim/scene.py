@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 
 from app.errors import SceneError
+from app.yamlfile import read_yaml
 
 # Default sizes [length, width, height] of each object class, metres.
 OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
@@ -452,16 +453,12 @@ def load_scene(path: str | Path, reader: Callable[[Path], str] | None = None) ->
     p = Path(path)
     if p.suffix.lower() not in (".yaml", ".yml"):
         raise SceneError(f"{p}: not a scene file; expected a scenes/*.yaml file")
-    try:
-        text = reader(p) if reader else p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SceneError(f"{p}: no such scene file; expected a scenes/*.yaml file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"{p}: cannot read it as text ({type(exc).__name__})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise SceneError(f"{p}: not valid YAML{where}; expected a scene mapping") from None
+    if reader is not None:
+        try:
+            data = yaml.safe_load(reader(p))
+        except yaml.YAMLError:
+            raise SceneError(f"{p}: not valid YAML; expected a scene mapping") from None
+    else:
+        data = read_yaml(p, SceneError, what="scene",
+                         expected="a scene mapping (scenes/*.yaml)")
     return parse_scene(data, str(p))

@@ -26,11 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from app.config import Config
 from app.errors import InputError
 from app.sources import resolve_path, source_kind
+from app.yamlfile import read_yaml
 
 STEP_KINDS = ("key", "keys", "wait", "expect", "walk", "task", "pause")
 TOP_KEYS = ("name", "description", "participant", "scene", "cloud", "scanner", "source",
@@ -359,20 +358,9 @@ def load_script(path: str | Path, config: Config) -> TrialScript:
     """
     p = Path(path)
     check = _Checker(p)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScriptError(f"trial script {p}: no such file; expected a trial script such "
-                          "as trials/find_open_door.yaml") from None
-    except OSError as exc:
-        raise ScriptError(f"trial script {p}: cannot read it ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark else "the file"
-        raise check.fail(where, "not valid YAML; expected a mapping with name, scene and "
-                                "steps") from None
+    data = read_yaml(p, ScriptError, what="trial script", prefix="trial script ",
+                     expected="a trial script such as trials/find_open_door.yaml, a mapping "
+                              "with name, scene and steps")
     if not isinstance(data, Mapping):
         raise check.fail("the file", "expected a mapping with name, scene and steps")
     unknown = [k for k in data if k not in TOP_KEYS]

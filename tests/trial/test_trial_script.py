@@ -71,7 +71,7 @@ def test_walking_a_cloud_file_is_a_bad_script(tmp_path, capsys):
 
 def test_a_missing_script_and_bad_yaml_are_exit_2(tmp_path, capsys):
     line = run_bad(tmp_path, capsys, tmp_path / "nope.yaml")
-    assert "no such file" in line
+    assert "no such trial script file" in line
     path = tmp_path / "bad.yaml"
     path.write_text("name: [unclosed\n")
     assert "not valid YAML" in run_bad(tmp_path, capsys, path)
