@@ -76,7 +76,25 @@ def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
     return out
 
 
-def _stairs(lv: list[float]) -> tuple[int, float] | None:
+def peak_levels(values: np.ndarray, weights: np.ndarray, bin_m: float = 0.02,
+                min_share: float = 0.05) -> list[float]:
+    """Surface levels as the peaks of a weighted height histogram: treads stand out even when
+    riser cells fill the heights between them (where :func:`levels`' gaps disappear)."""
+    if len(values) == 0:
+        return []
+    lo = float(values.min())
+    idx = ((values - lo) / bin_m).astype(int)
+    hist = np.bincount(idx, weights=weights)
+    smooth = np.convolve(hist, [0.25, 0.5, 0.25], mode="same")
+    total = smooth.sum()
+    peaks = [i for i in range(len(smooth))
+             if smooth[i] >= min_share * total
+             and smooth[i] >= (smooth[i - 1] if i > 0 else 0)
+             and smooth[i] > (smooth[i + 1] if i + 1 < len(smooth) else 0)]
+    return [lo + (i + 0.5) * bin_m for i in peaks]
+
+
+def _stairs(lv: list[float], hidden_first: bool = False) -> tuple[int, float] | None:
     """Steps and rise when the levels (ordered away from the floor) form a flight.
 
     A level may be hidden behind the tread in front of it, so the rises between the levels
@@ -93,7 +111,10 @@ def _stairs(lv: list[float]) -> tuple[int, float] | None:
     inner = ratio[1:]               # the first riser may be partly hidden: judge by the rest
     if np.any(np.abs(inner - np.round(inner)) > 0.2) or np.any(np.round(inner) < 1):
         return None
-    if not 0.5 <= ratio[0] <= 1.6:
+    # the first riser may be partly hidden; with ``hidden_first`` (four levels or more) whole
+    # lower treads may be hidden behind something, so it may be a whole number of rises
+    if ratio[0] < 0.5 or (ratio[0] > 1.6 and not (
+            hidden_first and len(lv) >= 4 and abs(ratio[0] - round(ratio[0])) <= 0.3)):
         return None
     return int(round(abs(lv[-1]) / rise)), rise
 
@@ -203,6 +224,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     # raised regions: no floor, returns a little above it (walls' own returns left out)
     band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~_on_walls(a, cfg)
     med_up, n_up = _medians(flat[band], h[band], size)
+    _, _, sd_up = cell_stats(flat[band], h[band], size)
     raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
     raised_top = np.full(spec.shape, np.nan)
     labels, count = components(grow(raised, 1), diagonal=False)   # bridge one-cell gaps
@@ -215,8 +237,18 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         if min(np.ptp(rows), np.ptp(cols)) + 1 < 0.5 / res:
             continue
         idx = np.flatnonzero(region.ravel())
+        # treads (flat cells) tell the levels; riser cells spread over a rise
+        flat_idx = idx[sd_up[idx] < FLAT_SD_M]
         lv = sorted(levels(med_up[idx], n_up[idx].astype(float)))
         st = _stairs(lv)
+        if st is None:
+            for alt in (levels(med_up[flat_idx], n_up[flat_idx].astype(float))
+                        if len(flat_idx) >= 3 else [],
+                        peak_levels(med_up[idx], n_up[idx].astype(float))):
+                alt_st = _stairs(sorted(alt), hidden_first=True)
+                if alt_st is not None:
+                    lv, st = sorted(alt), alt_st
+                    break
         cells = np.argwhere(region)
         if st is not None:
             _, rise = st
