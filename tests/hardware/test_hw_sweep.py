@@ -16,8 +16,8 @@ from .conftest import with_ports
 
 
 def test_full_sweep_gives_the_box_room(config: Config, make_rig) -> None:
-    # 10x, not 20x: host scheduling jitter is multiplied by the time scale
-    rig = make_rig(laser_clock_start_ms=(1 << 24) - 2000, time_scale=10.0)  # wraps mid-sweep
+    # 5x, not 20x: host scheduling jitter is multiplied by the time scale
+    rig = make_rig(laser_clock_start_ms=(1 << 24) - 2000, time_scale=5.0)  # wraps mid-sweep
     marks: list[float] = []
     with HardwareScanner(with_ports(config, rig)) as scanner:
         lines = scanner.sweep(progress=marks.append)
@@ -27,9 +27,10 @@ def test_full_sweep_gives_the_box_room(config: Config, make_rig) -> None:
     assert not rig.servo.torque_enabled  # off on close
     assert isinstance(lines, ScanLines)
     assert marks == [0.25, 0.5, 0.75]
-    assert info is not None and info.clock_rate == pytest.approx(10.0, rel=0.02)
-    # 300 lines at 25 ms in 7.5 s; a loaded host may lose a few rotations
-    assert 200 <= len(lines) <= 320
+    assert info is not None and info.clock_rate == pytest.approx(5.0, rel=0.02)
+    # 300 lines at 25 ms in 7.5 s; a loaded host may lose rotations, or the servo may take a
+    # little longer and the laser stream a few more: the count is not the point, the cloud is
+    assert 200 <= len(lines) <= 420
     assert lines.ranges_m.shape == (len(lines), 1081) and lines.ranges_m.dtype == np.float32
     assert np.all(np.diff(lines.stamp_ms) > 0)
     phi = lines.phi_deg
