@@ -19,7 +19,7 @@ from .conftest import with_ports
 
 def test_a_scene_swept_through_the_devices_matches_the_simulated_scan(config: Config) -> None:
     sim = Simulator.from_scene_file(scene_path("seminar_room"), config)
-    rig = EmulatedRig(config.scanner, sim, time_scale=10.0).start()
+    rig = EmulatedRig(config.scanner, sim, time_scale=5.0).start()   # jitter scales with it
     try:
         with HardwareScanner(with_ports(config, rig)) as scanner:
             lines = scanner.sweep()
