@@ -41,10 +41,6 @@ class UserFrame:
         """Sensor-frame ``(N, 3)`` points in the user frame."""
         return (points - self.origin) @ self.axes.T
 
-    def to_sensor(self, points: np.ndarray) -> np.ndarray:
-        """User-frame ``(N, 3)`` points in the sensor frame."""
-        return points @ self.axes + self.origin
-
 
 def up_hint(planes: list[Plane], cfg: AnalysisConfig,
             gravity: np.ndarray | None) -> np.ndarray:

@@ -42,6 +42,8 @@ class Shape:
     round: bool
     mid_width: float
     head_ratio: float
+    centre: tuple[float, float] = (0.0, 0.0)
+    yaw: float = 0.0
 
 
 def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
@@ -62,7 +64,7 @@ def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
 
 def shape_of(pts: np.ndarray) -> Shape:
     """The classifier's view of one object's returns (user frame, z above the floor)."""
-    _, length, width, _ = _rectangle(pts[:, :2])
+    centre, length, width, yaw = _rectangle(pts[:, :2])
     z = pts[:, 2]
     height = float(np.percentile(z, 98))
     hist = np.bincount(np.clip((z / 0.05).astype(int), 0, 60), minlength=61)
@@ -76,7 +78,8 @@ def shape_of(pts: np.ndarray) -> Shape:
                  mid_share=float(np.mean((z > 0.15) & (z < max(height - 0.2, 0.2)))),
                  levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2]),
                  round=_round(pts[z < height - 0.05, :2]), mid_width=_mid_width(pts),
-                 head_ratio=_head_ratio(pts, height))
+                 head_ratio=_head_ratio(pts, height),
+                 centre=(float(centre[0]), float(centre[1])), yaw=yaw)
 
 
 def _head_ratio(pts: np.ndarray, height: float) -> float:
@@ -308,7 +311,7 @@ def _object_item(members: np.ndarray, s: Shape,
     if s.height < 0.1 or (s.length < 0.08 and s.height < 0.3):
         return None, []                             # a speck: noise, not a thing
     cls, conf = classify(s, planar)
-    centre, length, width, yaw = _rectangle(members[:, :2])
+    centre, length, width, yaw = np.array(s.centre), s.length, s.width, s.yaw
     corners = _corners(centre, length, width, yaw)
     near = nearest_in_polygon(corners)
     item = {"class": cls, "center": [round(float(centre[0]), 3), round(float(centre[1]), 3)],

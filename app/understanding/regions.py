@@ -106,20 +106,6 @@ def cell_stats(flat: np.ndarray, values: np.ndarray, size: int) -> tuple[np.ndar
     return n, mean, np.sqrt(np.maximum(var, 0.0))
 
 
-def cell_max(flat: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
-    """Maximum of ``values`` per flat cell index (-inf where empty)."""
-    out = np.full(size, -np.inf)
-    np.maximum.at(out, flat, values)
-    return out
-
-
-def cell_min(flat: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
-    """Minimum of ``values`` per flat cell index (+inf where empty)."""
-    out = np.full(size, np.inf)
-    np.minimum.at(out, flat, values)
-    return out
-
-
 class ZBuffer:
     """The nearest return in each direction seen from the scanner (0.5-degree bins).
 
