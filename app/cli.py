@@ -10,7 +10,6 @@ Nothing but the requested output goes to stdout.
 from __future__ import annotations
 
 import argparse
-import importlib
 import logging
 import sys
 import traceback
@@ -18,21 +17,12 @@ from collections.abc import Sequence
 from typing import Any
 
 from app import __version__
+from app.commands import analyze, bench, browse, evaluate, hardware, simulate, trial, voices
 from app.config import Config, load_config
 from app.errors import GuidedogError, InputError
 
-# Modules that register subcommands, in the order ``--help`` lists them. A module that is not
-# there yet (its issue has not landed) is skipped, so no subcommand is ever a stub.
-COMMAND_MODULES = (
-    "app.console.command",
-    "app.analysis.command",
-    "app.sim.command",
-    "app.evaluate.command",
-    "app.hardware.command",
-    "app.trial.command",
-    "app.bench",
-    "app.speech.command",
-)
+# Modules that register subcommands, in the order ``--help`` lists them.
+COMMAND_MODULES = (browse, analyze, simulate, evaluate, hardware, trial, bench, voices)
 
 log = logging.getLogger("guidedog")
 
@@ -72,13 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  "speech and plain text describe it, hazards first.")
     parser.add_argument("--version", action="version", version=f"guidedog {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name and name.startswith(exc.name):
-                continue
-            raise
+    for module in COMMAND_MODULES:
         module.register(sub, common)
     return parser
 

@@ -186,6 +186,19 @@ def check_writable(path: str | Path) -> None:
         raise CloudError(f"{p}: cannot write there; expected a writable file path")
 
 
+def check_cloud_path(path: str | Path) -> Path:
+    """Check, before any work, that a cloud can be written at ``path``: a known format and a
+    writable folder.
+
+    Raises:
+        CloudError: an unknown extension, a missing folder or an unwritable place.
+    """
+    p = Path(path)
+    _fmt(p)
+    check_writable(p)
+    return p
+
+
 def write_cloud(path: str | Path, points: np.ndarray) -> None:
     """Write ``(N, 3)`` points as PLY (binary), PCD (binary), XYZ or NPY by extension.
 

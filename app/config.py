@@ -326,3 +326,14 @@ def load_config(path: str | Path | None = None,
     for _, layer in layers:
         merged = _merge(merged, layer)
     return _build(Config, merged, "", lambda key: _origin_of(key, layers))
+
+
+def plain(value: Any) -> Any:
+    """A configuration (or any part of one) as plain JSON-ready values."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, Mapping):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, tuple | list):
+        return [plain(v) for v in value]
+    return value

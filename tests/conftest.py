@@ -11,7 +11,17 @@ from app.config import ROOT, Config, load_config
 
 SCENES = sorted((ROOT / "scenes").glob("*.yaml"))
 REAL = ROOT.parent / "shared" / "data" / "real"
-SCHEMA = ROOT.parent / "shared" / "contracts" / "scene-model.schema.json"
+SCHEMA = ROOT / "docs" / "contracts" / "scene-model.schema.json"
+SHARED_CONTRACTS = ROOT.parent / "shared" / "contracts"
+
+
+def real(name: str) -> Path:
+    """A real cloud of ``../shared/data/real``; the test is skipped, saying so, without it."""
+    path = REAL / name
+    if not path.exists():
+        pytest.skip(f"{path} is not there: the real clouds live in ../shared beside the "
+                    "repository")
+    return path
 
 
 @pytest.fixture(scope="session")
@@ -33,10 +43,10 @@ def scan(scene: str, seed: int = 0):
 
 @functools.cache
 def analysis(scene: str):
-    from app.analysis.pipeline import analyze
+    from app.understanding import understand
 
     cfg = load_config()
-    return analyze(scan(scene).points, cfg.analysis, source={"kind": "scene", "name": scene})
+    return understand(scan(scene).points, cfg.analysis, source={"kind": "scene", "name": scene})
 
 
 @functools.cache

@@ -7,7 +7,7 @@ import pytest
 
 from app.cloud_io import read_cloud, write_cloud
 from app.errors import CloudError
-from tests.conftest import REAL, write
+from tests.conftest import real, write
 
 
 @pytest.mark.parametrize("ext", [".ply", ".pcd", ".xyz", ".npy"])
@@ -29,9 +29,9 @@ def test_nans_dropped_and_organised_clouds_flattened(tmp_path):
 
 
 def test_real_binary_compressed_pcd_and_organised_pcd():
-    room = read_cloud(REAL / "room_scan1.pcd")
+    room = read_cloud(real("room_scan1.pcd"))
     assert room.shape == (112586, 3)
-    cam = read_cloud(REAL / "capture0001.pcd")      # 640 x 480 with NaNs
+    cam = read_cloud(real("capture0001.pcd"))      # 640 x 480 with NaNs
     assert 0 < len(cam) < 640 * 480 and np.isfinite(cam).all()
 
 

@@ -14,47 +14,20 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from app.analysis.floor import Floor, UserFrame, assign_roles, up_hint, user_frame
-from app.analysis.grid import FloorGrid, project
+from app.analysis.floor import assign_roles, up_hint, user_frame
+from app.analysis.grid import project
 from app.analysis.planes import Plane, detect_planes
+from app.analysis.result import Analysis, Detector
 from app.analysis.voxel import voxel_downsample
-from app.analysis.walls import WallSegment, wall_items, wall_segments
+from app.analysis.walls import wall_items, wall_segments
 from app.config import AnalysisConfig
 
 SCHEMA = "guidedog.scene-model/1"
 UP_SEARCH_DEG = 20.0      # how far off level the floor is looked for before "up" is known
-
-
-@dataclass
-class Analysis:
-    """Everything one analysis found: the scene model and the arrays behind it.
-
-    The detectors of scene understanding read the arrays (the downsampled cloud in the user
-    frame, the plane each point belongs to, the floor map's layers) and add to ``model``.
-    """
-
-    model: dict[str, Any]
-    points: np.ndarray
-    planes: list[Plane]
-    roles: list[str]
-    floor: Floor | None
-    frame: UserFrame | None
-    user_points: np.ndarray | None = None
-    plane_of: np.ndarray | None = None
-    grid: FloorGrid | None = None
-    walls: list[WallSegment] = field(default_factory=list)
-    timings: dict[str, float] = field(default_factory=dict)
-    full_user_points: np.ndarray | None = None
-    context: dict[str, Any] = field(default_factory=dict)
-
-
-Detector = Callable[[Analysis, AnalysisConfig], None]
 
 
 def _r(v: float, nd: int = 4) -> float:
@@ -63,7 +36,7 @@ def _r(v: float, nd: int = 4) -> float:
 
 def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
             gravity: np.ndarray | None = None, fast: bool = False,
-            detectors: tuple[Detector, ...] | None = None,
+            detectors: tuple[Detector, ...] = (),
             load_ms: float | None = None) -> Analysis:
     """Analyse one sensor-frame cloud.
 
@@ -73,8 +46,9 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         source: ``{"kind": scene|file|scanner, "name": ...}`` for the model.
         gravity: an optional gravity vector (pointing down) in the sensor frame.
         fast: stop once the floor and the map are known.
-        detectors: functions run after the map, each adding to the model (default: the
-            scene-understanding detectors; none in fast mode).
+        detectors: functions run after the walls, each adding to the model (none by default:
+            :func:`app.understanding.understand` passes the scene-understanding ones; none run
+            in fast mode).
         load_ms: how long loading took, reported as ``timings_ms.load``.
 
     Returns:
@@ -144,7 +118,7 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         analysis.walls = wall_segments(analysis.user_points, [planes[k].inliers for k in vertical],
                                        vertical, ceiling_h)
         t = lap("walls", t)
-        for detector in (default_detectors() if detectors is None else detectors):
+        for detector in detectors:
             detector(analysis, cfg)
             t = lap(getattr(detector, "timing_name", detector.__name__), t)
 
@@ -175,17 +149,6 @@ def downsample(points: np.ndarray, cfg: AnalysisConfig) -> tuple[np.ndarray, flo
         size *= max(1.1, 1.05 * np.sqrt(ratio / cfg.voxel_max_fraction))
         down, _ = voxel_downsample(points, size)
     return down, size
-
-
-def default_detectors() -> tuple[Detector, ...]:
-    """The scene-understanding detectors, when that package is present."""
-    try:
-        from app.understanding import DETECTORS
-    except ModuleNotFoundError as exc:
-        if exc.name and exc.name.startswith("app.understanding"):
-            return ()
-        raise
-    return DETECTORS
 
 
 def build_model(a: Analysis, source: dict[str, Any], n_points: int, ceiling: int | None,

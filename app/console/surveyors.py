@@ -93,7 +93,7 @@ class SourceSurveyor:
 
     def survey(self, seed: int, progress: Progress | None = None) -> Survey:
         """Scan (simulated from the user's pose, read, or live), then analyse."""
-        from app.analysis.pipeline import analyze
+        from app.understanding import understand
 
         t0 = time.perf_counter()
         if self.walker is not None:
@@ -105,7 +105,7 @@ class SourceSurveyor:
             points, source, load_ms = scan.points, scan.source, scan.load_ms
         if progress is not None:
             progress(len(points))
-        result = analyze(points, self.config.analysis, source=source, load_ms=load_ms)
+        result = understand(points, self.config.analysis, source=source, load_ms=load_ms)
         return Survey(result.model, len(points), (time.perf_counter() - t0) * 1000.0)
 
 

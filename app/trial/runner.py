@@ -29,10 +29,9 @@ from pathlib import Path
 from typing import Any
 
 from app import __version__
-from app.config import Config
+from app.config import Config, plain
 from app.console import JsonlEventLog, build_session
 from app.console.browse import all_items
-from app.console.command import _plain_config
 from app.console.session import ConsoleSession
 from app.trial.script import ScriptError, Step, TrialScript, metres
 
@@ -270,7 +269,7 @@ class TrialRunner:
                                     printer=self._printer(recorder),
                                     mode=headless_mode(self.config))
             recorder("session_start", participant=self.participant, source=self.script.source,
-                     voice=self.config.speech.voice, config=_plain_config(self.config),
+                     voice=self.config.speech.voice, config=plain(self.config),
                      version=__version__, seed=self.config.analysis.seed,
                      trial=self.script.name, script=str(self.script.path), steps=total,
                      speech=self.config.speech.backend)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.analysis.pipeline import Analysis
+from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import components, grow
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.analysis.grid import UNKNOWN, WALKABLE
-from app.analysis.pipeline import Analysis
+from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from app.analysis.geometry2d import nearest_in_polygon, placed
 from app.analysis.grid import HAZARD
-from app.analysis.pipeline import Analysis
+from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.floorhazards import FloorHazard, outline
 

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from app.analysis.geometry2d import nearest_in_polygon, placed
-from app.analysis.pipeline import Analysis
+from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import components, grow
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from app.analysis.geometry2d import placed
-from app.analysis.pipeline import Analysis
+from app.analysis.result import Analysis
 from app.analysis.walls import WallSegment
 from app.config import AnalysisConfig
 from app.understanding.regions import ZBuffer, zbuffer

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from app.analysis.grid import GridSpec
-from app.analysis.pipeline import analyze
 from app.evaluate import scoring
+from app.understanding import understand
 from tests.conftest import SCENES, SCHEMA, analysis, scan, scene_path, truth
 
 VALIDATOR = jsonschema.Draft202012Validator(json.loads(SCHEMA.read_text()))
@@ -62,8 +62,8 @@ def test_stairwell_floor_is_the_landing_not_the_bottom():
 
 def test_same_input_same_model(config):
     pts = scan(scene_path("office")).points
-    a = analyze(pts, config.analysis, source={"kind": "scene", "name": "o"}).model
-    b = analyze(pts, config.analysis, source={"kind": "scene", "name": "o"}).model
+    a = understand(pts, config.analysis, source={"kind": "scene", "name": "o"}).model
+    b = understand(pts, config.analysis, source={"kind": "scene", "name": "o"}).model
     for m in (a, b):
         m.pop("timings_ms")
         for p in m["planes"]:
@@ -76,15 +76,15 @@ def test_open3d_ransac_gives_the_same_floor(config):
 
     cfg = dataclasses.replace(config.analysis, ransac_method="open3d", ransac_iterations=1000)
     pts = scan(scene_path("seminar_room")).points
-    m1 = analyze(pts, cfg, source={"kind": "file", "name": "x"}).model
-    m2 = analyze(pts, cfg, source={"kind": "file", "name": "x"}).model
+    m1 = understand(pts, cfg, source={"kind": "file", "name": "x"}).model
+    m2 = understand(pts, cfg, source={"kind": "file", "name": "x"}).model
     assert abs(m1["sensor_height"] - 0.75) < 0.02
     assert m1["planes"] == m2["planes"]
 
 
 def test_fast_mode_stops_at_the_floor(config):
     pts = scan(scene_path("seminar_room")).points
-    fast = analyze(pts, config.analysis, source={"kind": "scene", "name": "x"}, fast=True)
+    fast = understand(pts, config.analysis, source={"kind": "scene", "name": "x"}, fast=True)
     full = analysis(scene_path("seminar_room"))
     assert abs(fast.model["sensor_height"] - full.model["sensor_height"]) < 0.01
     assert len(fast.planes) < len(full.planes)
@@ -103,7 +103,7 @@ def test_obstacles_hide_the_floor_behind_them(config):
 
 def test_no_floor_is_reported_not_raised(config):
     pts = np.random.default_rng(0).uniform(-3, 3, (5000, 3))
-    model = analyze(pts, config.analysis, source={"kind": "file", "name": "noise"}).model
+    model = understand(pts, config.analysis, source={"kind": "file", "name": "noise"}).model
     assert model["floor"] is None and model["grid"] is None and model["sensor_height"] is None
     VALIDATOR.validate(model)
 
@@ -112,7 +112,7 @@ def test_gravity_vector_finds_up_in_a_rotated_cloud(config):
     pts = scan(scene_path("seminar_room")).points
     rot = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)   # z up -> y down... turned
     turned = pts @ rot.T
-    model = analyze(turned, config.analysis, source={"kind": "file", "name": "t"},
+    model = understand(turned, config.analysis, source={"kind": "file", "name": "t"},
                     gravity=rot @ np.array([0, 0, -1.0])).model
     assert abs(model["sensor_height"] - 0.75) < 0.02
 
@@ -126,7 +126,7 @@ def test_a_scanner_well_off_level_still_finds_its_floor(config, tilt):
 
     sim = simulator(scene_path("seminar_room"))
     tilted = sim.with_pose(dataclasses.replace(sim.pose, tilt=tilt))
-    model = analyze(tilted.scan(seed=0).points, config.analysis,
+    model = understand(tilted.scan(seed=0).points, config.analysis,
                     source={"kind": "scene", "name": "tilted"}).model
     assert model["floor"]["kind"] == "floor"
     assert abs(model["sensor_height"] - 0.75) < 0.02

@@ -9,17 +9,17 @@ import jsonschema
 import numpy as np
 import pytest
 
-from app.analysis.pipeline import analyze
 from app.cloud_io import read_cloud
-from tests.conftest import REAL, SCHEMA
+from app.understanding import understand
+from tests.conftest import SCHEMA, real
 
 VALIDATOR = jsonschema.Draft202012Validator(json.loads(SCHEMA.read_text()))
 
 
 def test_room_scan_floor_level_and_room_height(config):
     """A real 360-degree laser scan with z up: floor found, level, ceiling plausible."""
-    pts = read_cloud(REAL / "room_scan1.pcd")
-    model = analyze(pts, config.analysis, source={"kind": "file", "name": "room_scan1"}).model
+    pts = read_cloud(real("room_scan1.pcd"))
+    model = understand(pts, config.analysis, source={"kind": "file", "name": "room_scan1"}).model
     VALIDATOR.validate(model)
     assert model["floor"] is not None
     n = np.array(model["floor"]["normal_sensor"])
@@ -33,9 +33,9 @@ def test_room_scan_floor_level_and_room_height(config):
 @pytest.mark.parametrize("name", ["capture0001", "office1"])
 def test_depth_camera_frames_with_gravity(config, name):
     """Depth-camera frames look along +z with y down: gravity (0, 1, 0) tells up."""
-    pts = read_cloud(REAL / f"{name}.pcd")
+    pts = read_cloud(real(f"{name}.pcd"))
     cfg = dataclasses.replace(config.analysis, horizontal_tolerance_deg=15.0)
-    model = analyze(pts, cfg, source={"kind": "file", "name": name},
+    model = understand(pts, cfg, source={"kind": "file", "name": name},
                     gravity=np.array([0.0, 1.0, 0.0])).model
     VALIDATOR.validate(model)
     assert model["floor"] is not None
@@ -47,10 +47,10 @@ def test_depth_camera_frames_with_gravity(config, name):
 @pytest.mark.parametrize("name", ["fragment", "table_scene_mug_stereo_textured"])
 def test_dominant_plane_with_largest_plane_up(config, name):
     """Without a known up, the largest plane sets it: a plane is found, nothing crashes."""
-    pts = read_cloud(REAL / f"{name}.pcd")
+    pts = read_cloud(real(f"{name}.pcd"))
     cfg = dataclasses.replace(config.analysis, up="largest_plane", voxel_size_m=0.02,
                               min_plane_points=50)
-    model = analyze(pts, cfg, source={"kind": "file", "name": name}).model
+    model = understand(pts, cfg, source={"kind": "file", "name": name}).model
     VALIDATOR.validate(model)
     assert model["planes"], "no plane found"
     assert model["floor"] is not None

@@ -11,7 +11,6 @@ import pytest
 from prompt_toolkit.key_binding.key_processor import KeyPress
 from prompt_toolkit.keys import Keys
 
-from app.config import ROOT
 from app.console import browse
 from app.console.announcer import Announcer
 from app.console.app import key_name
@@ -19,8 +18,7 @@ from app.console.events import JsonlEventLog
 from app.console.session import ConsoleSession, build_session
 from app.console.surveyors import ModelSurveyor
 from app.phrasing import load_catalogue
-
-SCHEMA = ROOT.parent / "shared" / "contracts" / "scene-model.schema.json"
+from tests.conftest import SCHEMA
 
 
 @pytest.fixture
@@ -36,8 +34,6 @@ def session(console_config, make_model):
 
 
 def test_the_hand_made_model_is_valid(make_model):
-    if not SCHEMA.exists():
-        pytest.skip(f"{SCHEMA} is not there")
     schema = json.loads(SCHEMA.read_text())
     jsonschema.validate(make_model(), schema)
     jsonschema.validate(make_model(hazards=False, floor=False), schema)

@@ -11,20 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import cli
 from app.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# Only this package's subcommands: other packages' commands are developed concurrently and
-# must not make these tests fail (the real main() and its error mapping are used).
-_ONLY_HARDWARE = ("import sys, app.cli as c; c.COMMAND_MODULES = ('app.hardware.command',); "
-                  "sys.exit(c.main())")
-
-
-@pytest.fixture(autouse=True)
-def _only_hardware_commands(monkeypatch) -> None:
-    monkeypatch.setattr(cli, "COMMAND_MODULES", ("app.hardware.command",))
+_MAIN = "import sys; from app.cli import main; sys.exit(main())"
 
 
 def test_scan_writes_the_cloud(make_rig, tmp_path: Path, capsys) -> None:
@@ -94,7 +85,7 @@ def test_devices_says_what_answers_where(make_rig, capsys) -> None:
 
 def test_emulate_prints_two_ports_and_stops_on_interrupt() -> None:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-c", _ONLY_HARDWARE, "emulate", "--time-scale", "20"],
+    proc = subprocess.Popen([sys.executable, "-c", _MAIN, "emulate", "--time-scale", "20"],
                             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     try:
@@ -119,25 +110,9 @@ def test_emulate_refuses_an_unknown_fault(capsys) -> None:
     assert "unknown fault" in capsys.readouterr().err
 
 
-def test_emulate_scene_falls_back_to_the_box_room(config, monkeypatch, capsys) -> None:
-    from app.hardware import command
-    from app.hardware.emulate.ranges import BoxRoom
-
-    real_import = command.importlib.import_module
-
-    def missing(name: str, *a, **k):
-        if name == "app.sim.simulator":
-            raise ModuleNotFoundError(name=name)
-        return real_import(name, *a, **k)
-
-    monkeypatch.setattr(command.importlib, "import_module", missing)
-    assert isinstance(command._range_source(config, "scenes/office.yaml", 0), BoxRoom)
-    assert "box room" in capsys.readouterr().err
-
-
 def test_emulate_scene_uses_the_simulator(config) -> None:
     pytest.importorskip("app.sim.simulator")
-    from app.hardware import command
+    from app.commands import hardware as command
 
     scene = ROOT / "scenes" / "office.yaml"
     if not scene.exists():

@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import open3d as o3d
 
-from app.analysis.pipeline import analyze
 from app.config import Config
 from app.hardware.emulate.rig import EmulatedRig
 from app.hardware.sweep import HardwareScanner
 from app.scan.lines import assemble
 from app.sim.simulator import Simulator
+from app.understanding import understand
 from tests.conftest import scene_path
 
 from .conftest import with_ports
@@ -26,7 +26,7 @@ def test_a_scene_swept_through_the_devices_matches_the_simulated_scan(config: Co
     finally:
         rig.stop()
     live = assemble(lines, config.scanner).points
-    model = analyze(live, config.analysis, source={"kind": "scanner", "name": "emulated"}).model
+    model = understand(live, config.analysis, source={"kind": "scanner", "name": "emulated"}).model
     assert model["floor"] is not None and abs(model["sensor_height"] - 0.75) < 0.02
     assert len(model["walls"]) >= 4
     simulated = sim.scan(seed=0).points

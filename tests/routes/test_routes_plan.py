@@ -25,12 +25,12 @@ KINDS = ("doors", "objects", "walls", "hazards")
 
 @functools.cache
 def model(scene: str) -> dict:
-    from app.analysis.pipeline import analyze
     from app.sources import acquire
+    from app.understanding import understand
 
     cfg = load_config()
     scan = acquire(str(ROOT / "scenes" / f"{scene}.yaml"), cfg)
-    return analyze(scan.points, cfg.analysis, source=scan.source).model
+    return understand(scan.points, cfg.analysis, source=scan.source).model
 
 
 @functools.cache

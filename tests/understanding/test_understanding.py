@@ -8,11 +8,11 @@ import functools
 import pytest
 
 from app.analysis.grid import GridSpec
-from app.analysis.pipeline import analyze
 from app.config import load_config
 from app.evaluate import scoring
 from app.sim.scene import parse_scene
 from app.sim.simulator import Simulator
+from app.understanding import understand
 from tests.conftest import SCENES, analysis, scene_path, truth
 
 ROOM = {"scanner": {"position": [1.0, 3.0], "height": 0.75},
@@ -27,7 +27,7 @@ def _model(key: str):
     doc = {**ROOM, **extra}
     cfg = load_config()
     sim = Simulator(parse_scene(doc, "purpose-built"), cfg.scanner)
-    return analyze(sim.scan(seed=0).points, cfg.analysis,
+    return understand(sim.scan(seed=0).points, cfg.analysis,
                    source={"kind": "scene", "name": "purpose-built"}).model
 
 
@@ -141,7 +141,7 @@ def test_doors_open_closed_and_a_window():
 
 
 def _totals():
-    from app.evaluate.command import totals
+    from app.commands.evaluate import totals
 
     cfg = load_config()
     spec = GridSpec.around_user(cfg.analysis)

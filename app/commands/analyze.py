@@ -54,15 +54,15 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 def run(config: Config, args: argparse.Namespace) -> int:
     from app.analysis.grid import write_png
-    from app.analysis.pipeline import analyze
     from app.describe import summary_lines
     from app.sources import acquire, default_source
+    from app.understanding import understand
 
     if args.map and not args.map.lower().endswith(".png"):
         raise InputError(f"--map {args.map}: expected a .png file name")
     gravity = parse_gravity(args.gravity)
     scan = acquire(args.source or default_source(config), config)
-    result = analyze(scan.points, config.analysis, source=scan.source, gravity=gravity,
+    result = understand(scan.points, config.analysis, source=scan.source, gravity=gravity,
                      fast=args.fast, load_ms=scan.load_ms)
     model = result.model
     text = json.dumps(model, indent=None, separators=(",", ":"))

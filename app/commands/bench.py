@@ -60,27 +60,28 @@ def _cloud(config: Config, scene: str, points: int):
 def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, Any]:
     """Analyse one simulated cloud ``runs`` times; medians of every step."""
     from app.analysis.pipeline import analyze
+    from app.understanding import understand
 
     cloud = _cloud(config, scene, points)
     source = {"kind": "scene", "name": scene}
-    analyze(cloud, config.analysis, source=source)   # warm-up
+    understand(cloud, config.analysis, source=source)   # warm-up
     per_step: dict[str, list[float]] = {}
     engine: list[float] = []
     peaks = []
     for _ in range(runs):
         t0 = time.perf_counter()
-        model = analyze(cloud, config.analysis, source=source).model
+        model = understand(cloud, config.analysis, source=source).model
         wall_ms = (time.perf_counter() - t0) * 1000.0
         for k, v in model["timings_ms"].items():
             if not k.startswith("plane_"):
                 per_step.setdefault(k, []).append(v)
         per_step.setdefault("wall_clock", []).append(wall_ms)
         # the paper's pipeline alone (no scene understanding), the figure of its Table 1
-        engine.append(analyze(cloud, config.analysis, source=source,
-                              detectors=()).model["timings_ms"]["total"])
+        engine.append(analyze(cloud, config.analysis,
+                              source=source).model["timings_ms"]["total"])
     # memory in a run of its own: tracing allocations slows numpy down several times
     tracemalloc.start()
-    analyze(cloud, config.analysis, source=source)
+    understand(cloud, config.analysis, source=source)
     peaks.append(tracemalloc.get_traced_memory()[1])
     tracemalloc.stop()
     medians = {k: round(statistics.median(v), 2) for k, v in per_step.items()}

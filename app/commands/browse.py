@@ -5,11 +5,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
-from collections.abc import Mapping
-from typing import Any
 
 from app import __version__
-from app.config import Config
+from app.config import Config, plain
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -30,18 +28,6 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--log", metavar="FILE", default=None,
                    help="append every event of the session to FILE as JSON lines")
     p.set_defaults(func=run)
-
-
-def _plain_config(value: Any) -> Any:
-    """The merged configuration as plain JSON-ready values (for ``session_start``)."""
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: _plain_config(getattr(value, f.name))
-                for f in dataclasses.fields(value)}
-    if isinstance(value, Mapping):
-        return {str(k): _plain_config(v) for k, v in value.items()}
-    if isinstance(value, tuple | list):
-        return [_plain_config(v) for v in value]
-    return value
 
 
 def run(config: Config, args: argparse.Namespace) -> int:
@@ -86,7 +72,7 @@ def run(config: Config, args: argparse.Namespace) -> int:
             session.say(session.msg(note[0], port=note[1]), "info")
         if sink is not None:
             sink("session_start", participant=None, source=source,
-                 voice=config.speech.voice, config=_plain_config(config), version=__version__,
+                 voice=config.speech.voice, config=plain(config), version=__version__,
                  seed=config.analysis.seed)
         if not sys.stdin.isatty():
             # No terminal to read keys from: scan, say it, and end.

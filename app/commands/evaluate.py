@@ -29,14 +29,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 def evaluate_scene(path: str, config: Config) -> dict[str, Any]:
     """Simulate, analyse and score one scene."""
     from app.analysis.grid import GridSpec
-    from app.analysis.pipeline import analyze
     from app.sim.simulator import Simulator
     from app.sim.truth import ground_truth
     from app.sources import resolve_path
+    from app.understanding import understand
 
     sim = Simulator.from_scene_file(resolve_path(path), config)
     cloud = sim.scan(seed=config.analysis.seed)
-    result = analyze(cloud.points, config.analysis, source={"kind": "scene",
+    result = understand(cloud.points, config.analysis, source={"kind": "scene",
                                                             "name": sim.scene.name})
     truth = ground_truth(sim, config.analysis)
     scores = scoring.score(result.model, truth, GridSpec.around_user(config.analysis))

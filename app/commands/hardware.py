@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib
 import sys
 import threading
 from typing import Any
@@ -67,15 +66,9 @@ def _range_source(config: Config, scene: str | None, seed: int) -> Any:
 
     if not scene:
         return BoxRoom(config.scanner)
-    try:
-        module = importlib.import_module("app.sim.simulator")
-    except ModuleNotFoundError as exc:
-        if exc.name and "app.sim.simulator".startswith(exc.name):
-            _err("guidedog: the scene simulator is not available yet; the emulated laser "
-                 "sees a 6 x 4 x 2.6 m box room instead")
-            return BoxRoom(config.scanner)
-        raise
-    return module.Simulator.from_scene_file(scene, config)
+    from app.sim.simulator import Simulator
+
+    return Simulator.from_scene_file(scene, config)
 
 
 def run_emulate(config: Config, args: argparse.Namespace) -> int:
@@ -107,7 +100,7 @@ def run_emulate(config: Config, args: argparse.Namespace) -> int:
 
 def run_scan(config: Config, args: argparse.Namespace) -> int:
     """One sweep into a cloud file; nothing is written unless the sweep completed."""
-    from app.hardware.cloud_out import check_cloud_path, write_points
+    from app.cloud_io import check_cloud_path, write_cloud
     from app.hardware.sweep import HardwareScanner
     from app.scan.lines import assemble
 
@@ -130,7 +123,7 @@ def run_scan(config: Config, args: argparse.Namespace) -> int:
     cloud = assemble(lines, config.scanner)
     if len(cloud) == 0:
         raise DeviceError("scan: the laser returned nothing usable; no cloud written")
-    write_points(out, cloud.points)
+    write_cloud(out, cloud.points)
     if not quiet:
         _err(f"scan: {len(lines)} lines, {len(cloud)} points written to {out}")
     return 0

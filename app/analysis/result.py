@@ -1,0 +1,45 @@
+"""What one analysis found, and the shape of a detector that adds to it.
+
+Kept apart from the pipeline so that the detectors of scene understanding, which sit above the
+engine, import this and nothing of the pipeline: the engine runs detectors it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.analysis.floor import Floor, UserFrame
+from app.analysis.grid import FloorGrid
+from app.analysis.planes import Plane
+from app.analysis.walls import WallSegment
+from app.config import AnalysisConfig
+
+
+@dataclass
+class Analysis:
+    """Everything one analysis found: the scene model and the arrays behind it.
+
+    The detectors of scene understanding read the arrays (the downsampled cloud in the user
+    frame, the plane each point belongs to, the floor map's layers) and add to ``model``.
+    """
+
+    model: dict[str, Any]
+    points: np.ndarray
+    planes: list[Plane]
+    roles: list[str]
+    floor: Floor | None
+    frame: UserFrame | None
+    user_points: np.ndarray | None = None
+    plane_of: np.ndarray | None = None
+    grid: FloorGrid | None = None
+    walls: list[WallSegment] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    full_user_points: np.ndarray | None = None
+    context: dict[str, Any] = field(default_factory=dict)
+
+
+Detector = Callable[[Analysis, AnalysisConfig], None]
