@@ -94,6 +94,8 @@ class AnalysisConfig:
     min_obstacle_points: int = _rng(1)
     seed: int = _rng(0)
     threads: int = _rng(0, 256)
+    # the detectors' thresholds, group by group (checked by app.understanding.params)
+    detectors: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -199,6 +201,8 @@ def _type_name(tp: Any) -> str:
         return "one of " + ", ".join(repr(a) for a in get_args(tp))
     if origin is tuple:
         return f"a list of {len(get_args(tp))} numbers"
+    if origin is dict and get_args(tp)[1] is Any:
+        return "a mapping of sections"
     if origin is dict:
         return "a mapping of names to strings"
     return {int: "a whole number", float: "a number", str: "a string", bool: "true or false"}.get(
@@ -218,6 +222,10 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
         if not isinstance(value, list | tuple) or len(value) != len(args):
             raise bad
         return tuple(_coerce(v, a, where) for v, a in zip(value, args, strict=True))
+    if origin is dict and get_args(tp)[1] is Any:
+        if not isinstance(value, dict):
+            raise bad
+        return _frozen(value)
     if origin is dict:
         if not isinstance(value, dict) or not all(
                 isinstance(k, str) and isinstance(v, str) for k, v in value.items()):
@@ -240,6 +248,24 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
             raise bad
         return value
     raise bad  # pragma: no cover - an annotation this loader does not know
+
+
+def _frozen(value: Any) -> Any:
+    """Nested mappings made read-only (a section checked later by its own dataclasses)."""
+    if isinstance(value, dict):
+        return types.MappingProxyType({str(k): _frozen(v) for k, v in value.items()})
+    if isinstance(value, list):
+        return tuple(_frozen(v) for v in value)
+    return value
+
+
+def build_section(cls: type, data: Any, path: str) -> Any:
+    """Check a plain mapping of configuration against the frozen dataclass ``cls`` (types,
+    ranges, no unknown or missing key) and build it; errors name ``path`` and the key.
+
+    For parameter groups defined above this module's layer (the detectors' thresholds).
+    """
+    return _build(cls, data, path, lambda key: "configuration")
 
 
 def _check_range(value: Any, meta: Mapping[str, Any], where: str) -> None:

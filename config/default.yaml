@@ -113,6 +113,52 @@ analysis:
   seed: 0
   # Threads for Open3D (0: all cores).
   threads: 0
+  # The detectors' thresholds, one group per detector (app/understanding/params.py); each
+  # name ends in its unit: _m metres, _m2 square metres, _deg degrees, _cells floor-map cells.
+  detectors:
+    # Steps, stairs, drop-offs, kerbs and ramps in the floor map.
+    floor_hazards:
+      # A level change smaller than this (metres) is no step.
+      min_step_m: 0.045
+      # A stair riser is this high at least ...
+      rise_min_m: 0.08
+      # ... and at most (metres).
+      rise_max_m: 0.25
+      # A stair tread is this deep at least ...
+      run_min_m: 0.18
+      # ... and at most (metres).
+      run_max_m: 0.45
+      # A raised platform higher than this (metres) is furniture, not a step.
+      max_step_up_m: 0.32
+      # A raised region smaller than this (square metres) is no step.
+      min_raised_area_m2: 0.45
+      # Returns up to this height above the floor (metres) describe a raised surface.
+      raised_band_m: 1.0
+      # A surface this far below the floor (metres) counts even where its edge is hidden.
+      deep_m: 0.3
+      # Lower cells this close (cells) belong to one hazard.
+      merge_cells: 5
+      # A cell whose returns spread less than this (metres) is a level surface.
+      flat_sd_m: 0.03
+      # Returns higher than this above the floor (metres) do not hide a drop (a ceiling).
+      ceiling_free_m: 1.8
+      # Possible drops are looked for this close to the user (metres).
+      drop_range_m: 4.0
+      # Cells of nothing after a floor edge that make a possible drop.
+      empty_run_cells: 3
+      # Ground tilted more than this (degrees) is a slope, said with its gradient.
+      slope_min_deg: 2.0
+      # A step's or kerb's height is measured from the local ground this far (metres) on
+      # each side of its edge.
+      kerb_side_m: 0.3
+    # How urgent a hazard is.
+    severity:
+      # Within this many degrees of straight ahead is "ahead".
+      ahead_deg: 45.0
+      # A drop this close ahead (metres) is urgent, and anything this close ahead a warning.
+      near_m: 2.0
+      # A dangerous hazard up to this far ahead (metres) is a warning.
+      far_m: 4.0
 
 speech:
   # espeak (the espeak-ng program), speechd (speech-dispatcher), text (print only),
