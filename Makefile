@@ -7,8 +7,9 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 # Debian packages: espeak-ng speaks; libusb-1.0-0, libudev1, libgl1 and libegl1 are what
-# `import open3d` links against; tmux runs the terminal test of the console.
-DEB_PACKAGES := espeak-ng libusb-1.0-0 libudev1 libgl1 libegl1 tmux
+# `import open3d` links against; tmux runs the terminal test of the console; speech-dispatcher
+# runs the test of the speechd backend against the real daemon.
+DEB_PACKAGES := espeak-ng libusb-1.0-0 libudev1 libgl1 libegl1 tmux speech-dispatcher
 
 .PHONY: run test lint bench sysdeps install clean
 
