@@ -20,6 +20,7 @@ from app import __version__
 from app.commands import analyze, bench, browse, evaluate, hardware, simulate, trial, voices
 from app.config import Config, load_config
 from app.errors import GuidedogError, InputError
+from app.signals import Terminated, terminations_raise
 
 # Modules that register subcommands, in the order ``--help`` lists them.
 COMMAND_MODULES = (browse, analyze, simulate, evaluate, hardware, trial, bench, voices)
@@ -95,17 +96,21 @@ def main(argv: Sequence[str] | None = None) -> int:
                         format="%(levelname)s %(name)s: %(message)s" if debug
                         else "guidedog: %(message)s")
     try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        if args.command is None:
-            args = parser.parse_args([*argv, "browse"])
-        config: Config = load_config(getattr(args, "config", None), overrides_from(args))
-        return int(args.func(config, args) or 0)
+        with terminations_raise():   # SIGTERM, SIGHUP, SIGQUIT unwind like Ctrl-C
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            if args.command is None:
+                args = parser.parse_args([*argv, "browse"])
+            config: Config = load_config(getattr(args, "config", None), overrides_from(args))
+            return int(args.func(config, args) or 0)
     except GuidedogError as exc:
         if debug:
             traceback.print_exc()
         print(f"guidedog: {exc}", file=sys.stderr)
         return exc.exit_code
+    except Terminated as exc:
+        print(f"guidedog: stopped by {exc}", file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
         print("guidedog: interrupted", file=sys.stderr)
         return 130

@@ -19,7 +19,7 @@ APP = ROOT / "app"
 # import units of a lower layer and its own modules, never those of its own layer or above.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("app",),                                     # the version, in app/__init__.py
-    ("app.errors",),
+    ("app.errors", "app.signals"),
     ("app.yamlfile",),
     ("app.config",),
     ("app.scan", "app.cloud_io"),

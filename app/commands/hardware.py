@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 import threading
 from typing import Any
@@ -55,8 +56,30 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
     p.add_argument("--port", metavar="PORT", action="append", default=[],
                    help="also probe this port (a pseudo-terminal, for example); repeatable")
     p.add_argument("--probe-timeout", metavar="SECONDS", type=float, default=0.3,
-                   help="how long each probe waits for an answer")
+                   help="how long each probe waits for an answer (more than 0, at most 10)")
+    p.add_argument("--safe", action="store_true",
+                   help="switch the servo's torque off (after a scan was killed) on "
+                        "sources.servo_port, --servo PORT or each --port, and say where it "
+                        "answered")
+    p.add_argument("--servo", metavar="PORT", default=None,
+                   help="with --safe: the servo's port (default: sources.servo_port)")
     p.set_defaults(func=run_devices)
+
+
+def check_seconds(flag: str, value: float, *, low: float = 0.0, high: float = 10.0,
+                  low_ok: bool = False) -> float:
+    """A flag's seconds: finite, more than ``low`` (or equal with ``low_ok``), at most
+    ``high``.
+
+    Raises:
+        InputError: NaN, infinite or out of range.
+    """
+    above = value >= low if low_ok else value > low
+    if not (math.isfinite(value) and above and value <= high):
+        least = "at least" if low_ok else "more than"
+        raise InputError(f"{flag} {value}: expected seconds, {least} {low:g} and at most "
+                         f"{high:g}")
+    return value
 
 
 # --- emulate -------------------------------------------------------------------------------
@@ -79,8 +102,10 @@ def run_emulate(config: Config, args: argparse.Namespace) -> int:
         faults = parse_faults(args.faults)
     except ValueError as exc:
         raise InputError(f"emulate --faults: {exc}") from None
-    if not args.time_scale > 0:
-        raise InputError(f"emulate --time-scale {args.time_scale}: must be positive")
+    if not (math.isfinite(args.time_scale) and 0 < args.time_scale <= 1000):
+        raise InputError(f"emulate --time-scale {args.time_scale}: expected a factor more "
+                         "than 0 and at most 1000")
+    check_seconds("emulate --fault-after", args.fault_after, high=3600.0, low_ok=True)
     source = _range_source(config, args.scene, config.analysis.seed)
     rig = EmulatedRig(config.scanner, source, faults, args.time_scale, args.fault_after,
                       config.sources.servo_id, seed=config.analysis.seed)
@@ -160,8 +185,15 @@ def _probe(port: str, config: Config, timeout_s: float) -> str:
 
 
 def run_devices(config: Config, args: argparse.Namespace) -> int:
-    """List serial ports (USB ids) and what answers on each."""
+    """List serial ports (USB ids) and what answers on each; or, with ``--safe``, switch
+    the servo's torque off."""
     from serial.tools import list_ports
+
+    check_seconds("devices --probe-timeout", args.probe_timeout)
+    if args.safe:
+        return _safe(config, args)
+    if args.servo:
+        raise InputError("devices: --servo goes with --safe")
 
     rows: list[tuple[str, str]] = []
     for info in sorted(list_ports.comports(), key=lambda i: i.device):
@@ -179,4 +211,37 @@ def run_devices(config: Config, args: argparse.Namespace) -> int:
     for device, desc in rows:
         answer = _probe(device, config, args.probe_timeout)
         print(f"{device}\t{desc or '-'}\t{answer}", flush=True)
+    return 0
+
+
+def _safe(config: Config, args: argparse.Namespace) -> int:
+    """Torque off on every servo port given (or the configured one); exit 3 if none answers.
+
+    Opening the servo switches its torque off (:meth:`~app.hardware.dynamixel.Ex106.open`),
+    and closing it does again; the servo then turns freely by hand.
+    """
+    from app.hardware.dynamixel import Ex106
+
+    ports = [args.servo] if args.servo else list(args.port) or [config.sources.servo_port]
+    ports = [p for p in ports if p]
+    if not ports:
+        raise InputError("devices --safe: no servo port; expected --servo PORT, --port PORT "
+                         "or sources.servo_port in the configuration")
+    done = 0
+    for port in ports:
+        servo = Ex106(port, config.sources.servo_baudrate, config.sources.servo_id,
+                      args.probe_timeout, packet_timeout_ms=min(100.0, args.probe_timeout * 1000))
+        try:
+            servo.open()
+        except DeviceError as exc:
+            _err(f"devices --safe: {port}: {exc}")
+            continue
+        finally:
+            servo.close()
+        if servo.torque_off_confirmed:
+            done += 1
+            print(f"{port}\tservo id {config.sources.servo_id}: torque off", flush=True)
+    if not done:
+        raise DeviceError("devices --safe: no servo answered; its torque may still be on "
+                          "(switch its power off)")
     return 0

@@ -186,6 +186,10 @@ class Ex106(Servo):
                 except IndexError:
                     self._port.is_using = False
                     out = (None, COMM_RX_CORRUPT, 0)
+                except BaseException:
+                    # a signal mid-transaction: the port must stay usable for the torque off
+                    self._port.is_using = False
+                    raise
             value, res, err = (None, *out) if len(out) == 2 else out
             if res == COMM_SUCCESS:
                 if check_errors:
@@ -249,6 +253,13 @@ class Ex106(Servo):
         """Torque off (errors ignored: an overloaded servo still takes it), close the port."""
         if self._port is None:
             return
+        try:
+            # a reply to an interrupted request may still be queued: it is not this one's
+            self._port.is_using = False
+            if self._port.ser is not None:
+                self._port.ser.reset_input_buffer()
+        except Exception:
+            pass
         try:
             self._write1(dxl.TORQUE_ENABLE, 0, "torque off", check_errors=False,
                          timeout_s=min(self.timeout_s, 0.5))

@@ -19,8 +19,10 @@ failed sweep returns nothing, never a partial block of lines.
 
 from __future__ import annotations
 
+import atexit
 import threading
 import time
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -33,6 +35,7 @@ from app.hardware.dynamixel import Ex106, Servo, TimedPosition
 from app.hardware.errors import DeviceTimeout, ProtocolError
 from app.hardware.hokuyo import ClockSync, LaserScanner, Scan, Utm30lx, host_ms
 from app.scan.lines import ScanLines, beam_times_ms, interpolate_phi
+from app.signals import terminations_raise
 
 ProgressCallback = Callable[[float], None]
 
@@ -57,6 +60,20 @@ class SweepInfo:
     reads: int
     clock_rate: float
     duration_ms: float
+
+
+#: Scanners whose devices are open: closed (torque off) at interpreter exit whatever happened,
+#: for a sweep in a worker thread when the main thread ends on a signal.
+_OPEN_SCANNERS: weakref.WeakSet[HardwareScanner] = weakref.WeakSet()
+
+
+def close_open_scanners() -> None:
+    """Close every scanner still open (torque off); never raises."""
+    for scanner in list(_OPEN_SCANNERS):
+        scanner.close()
+
+
+atexit.register(close_open_scanners)
 
 
 class _Poller:
@@ -184,11 +201,13 @@ class HardwareScanner:
         """Open both devices, set the angle limits and switch the torque on."""
         if self._open:
             return
+        _OPEN_SCANNERS.add(self)
         try:
-            self.laser.open()
-            self.servo.open()
-            self.servo.set_angle_limits(*self.limits)
-            self.servo.set_torque(True)
+            with terminations_raise():
+                self.laser.open()
+                self.servo.open()
+                self.servo.set_angle_limits(*self.limits)
+                self.servo.set_torque(True)
         except BaseException:
             self.close()
             raise
@@ -197,8 +216,12 @@ class HardwareScanner:
     def close(self) -> None:
         """Laser off, torque off, ports closed; never raises."""
         self._open = False
-        self.laser.close()
-        self.servo.close()
+        _OPEN_SCANNERS.discard(self)
+        for device in (self.laser, self.servo):
+            try:
+                device.close()
+            except Exception:   # close never raises: the other device is still closed
+                pass
 
     def __enter__(self) -> HardwareScanner:
         self.open()
@@ -240,11 +263,14 @@ class HardwareScanner:
 
         Raises:
             DeviceError: a subclass for any device failure; the torque is off by then.
+            KeyboardInterrupt: SIGINT, or :class:`~app.signals.Terminated` for SIGTERM, SIGHUP
+                or SIGQUIT (in the main thread); the torque is off by then too.
         """
         self.open()
         try:
-            lines = self._sweep(progress)
-            self._move(self.start_pos, self.home_speed, "returning home")
+            with terminations_raise():
+                lines = self._sweep(progress)
+                self._move(self.start_pos, self.home_speed, "returning home")
             return lines
         except BaseException:
             self.close()
