@@ -87,9 +87,36 @@ class _CellIndex:
         return idx, starts[group], sizes[group]
 
 
+class _Scores:
+    """Reused buffers for scoring hypotheses against a sample of points.
+
+    A hypothesis-by-point distance matrix is a few megabytes; allocating it afresh for every
+    plane costs more (page faults) than the arithmetic, so each detection reuses one.
+    """
+
+    def __init__(self) -> None:
+        self._dist = np.empty(0, dtype=np.float32)
+        self._near = np.empty(0, dtype=bool)
+
+    def score(self, normals: np.ndarray, offsets: np.ndarray, sample: np.ndarray,
+              distance: np.float32) -> np.ndarray:
+        """How many ``sample`` points lie within ``distance`` of each hypothesis plane."""
+        size = len(normals) * len(sample)
+        if self._dist.size < size:
+            self._dist = np.empty(size, dtype=np.float32)
+            self._near = np.empty(size, dtype=bool)
+        dist = self._dist[:size].reshape(len(normals), len(sample))
+        near = self._near[:size].reshape(dist.shape)
+        np.matmul(normals, sample.T, out=dist)
+        np.add(dist, offsets[:, None], out=dist)
+        np.abs(dist, out=dist)
+        np.less(dist, distance, out=near)
+        return np.count_nonzero(near, axis=1)
+
+
 def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
-                rng: np.random.Generator, cfg: AnalysisConfig) -> tuple[np.ndarray,
-                                                                       float] | None:
+                rng: np.random.Generator, cfg: AnalysisConfig,
+                work: _Scores) -> tuple[np.ndarray, float] | None:
     idx, start, size = cells.groups(alive)
     m = len(idx)
     h = cfg.ransac_iterations
@@ -105,8 +132,8 @@ def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
     normals = normals[good] / norm[good, None]
     offsets = -np.einsum("ij,ij->i", normals, a[good])
     sample = points[idx[_subset(m, cfg.ransac_sample_points)]].astype(np.float32)
-    dist = np.abs(normals.astype(np.float32) @ sample.T + offsets.astype(np.float32)[:, None])
-    score = np.count_nonzero(dist < cfg.ransac_distance_m, axis=1)   # (hypotheses,)
+    score = work.score(normals.astype(np.float32), offsets.astype(np.float32), sample,
+                       np.float32(cfg.ransac_distance_m))
     best = int(np.argmax(score))
     return normals[best], float(offsets[best])
 
@@ -154,13 +181,14 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
         return []
     cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) if cfg.ransac_method == "local" \
         else None
+    work = _Scores()
     planes: list[Plane] = []
     for k in range(cfg.max_planes):
         t0 = time.perf_counter()
         if alive.sum() < need:
             break
         if cells is not None:
-            found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg)
+            found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg, work)
         else:
             found = _best_open3d(points, alive, seed + k, cfg)
         if found is None:
