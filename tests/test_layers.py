@@ -22,6 +22,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("app.errors", "app.signals"),
     ("app.yamlfile",),
     ("app.config",),
+    ("app.vocabulary",),                          # the words of the scene model
     ("app.scan", "app.cloud_io"),
     ("app.analysis",),                            # the engine
     ("app.understanding", "app.phrasing", "app.sim", "app.hardware", "app.evaluate"),

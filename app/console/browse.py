@@ -10,13 +10,19 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from app.vocabulary import (
+    AHEAD_HALF_ANGLE_DEG,
+    HAZARD_LEVELS,
+    SEVERITY_RANK,
+    hazard_types_at,
+    is_ahead,
+)
+
 KINDS = ("hazard", "door", "window", "wall", "object")
 """Kinds of item, in the order the elements list shows them."""
 
 LEVELS: dict[int, tuple[str, tuple[str, ...]]] = {
-    1: ("hazard", ("stairs_down", "drop_off", "stairs_up")),
-    2: ("hazard", ("step_down", "step_up", "ramp_down", "ramp_up")),
-    3: ("hazard", ("low_obstacle", "overhang")),
+    **{n: ("hazard", hazard_types_at(n)) for n in HAZARD_LEVELS},
     4: ("opening", ()),
     5: ("wall", ()),
     6: ("object", ()),
@@ -24,9 +30,7 @@ LEVELS: dict[int, tuple[str, tuple[str, ...]]] = {
 """The number keys: 1 drops and stairs, 2 steps and ramps, 3 low obstacles and overhangs,
 4 doors and windows, 5 walls, 6 objects."""
 
-SEVERITY_RANK = {"urgent": 0, "warning": 1, "info": 2}
 QUADRANTS = ("ahead", "right", "behind", "left")
-AHEAD_HALF_ANGLE_DEG = 45.0
 AHEAD_MAX = 5
 
 Item = dict[str, Any]
@@ -92,11 +96,12 @@ def level_items(model: Mapping[str, Any] | None, level: int) -> list[Item]:
 
 
 def quadrant(bearing_deg: float) -> str:
-    """``ahead`` (within 45 degrees), ``left``, ``right`` or ``behind`` of a bearing."""
+    """``ahead`` (within 45 degrees: :data:`~app.vocabulary.AHEAD_HALF_ANGLE_DEG`), ``left``,
+    ``right`` or ``behind`` (the same cone behind) of a bearing."""
     b = (bearing_deg + 180.0) % 360.0 - 180.0
-    if abs(b) <= 45.0:
+    if is_ahead(b):
         return "ahead"
-    if abs(b) >= 135.0:
+    if abs(b) >= 180.0 - AHEAD_HALF_ANGLE_DEG:
         return "behind"
     return "left" if b > 0 else "right"
 
@@ -123,7 +128,7 @@ def around(model: Mapping[str, Any] | None) -> dict[str, Item | None]:
 
 def ahead(model: Mapping[str, Any] | None, limit: int = AHEAD_MAX) -> list[Item]:
     """Up to ``limit`` things within 45 degrees of ahead, nearest first."""
-    front = [i for i in all_items(model) if abs(bearing(i)) <= AHEAD_HALF_ANGLE_DEG]
+    front = [i for i in all_items(model) if is_ahead(bearing(i))]
     return sorted(front, key=_distance)[:limit]
 
 

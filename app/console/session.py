@@ -34,16 +34,13 @@ from app.console.walk import StepResult
 from app.errors import DeviceError
 from app.phrasing import Phraser
 from app.speech import Backend, NoneBackend, Priority, make_speaker
+from app.vocabulary import URGENT_WITHIN_M, is_ahead
 
 log = logging.getLogger("guidedog.console")
 
-WARN_AHEAD_DEG = 60.0
-"""After a step, new hazards within this many degrees of ahead are warned."""
 WARN_SAME_M = 0.6
 """A hazard of the same type within this distance (scene metres) of one already warned is the
 same hazard."""
-URGENT_WITHIN_M = 2.0
-"""A new hazard ahead nearer than this is warned as urgent whatever its severity."""
 AUTO_HAZARDS = 3
 """At most this many hazards are called out automatically after a scan."""
 HISTORY_READ = 10
@@ -369,7 +366,8 @@ class ConsoleSession:
 
     def _warn_new_hazards(self) -> None:
         for hazard in browse.items_of(self.model, "hazard"):
-            if abs(browse.bearing(hazard)) > WARN_AHEAD_DEG or self._already_warned(hazard):
+            # after a step, the new hazards ahead are warned; one this near as urgent
+            if not is_ahead(browse.bearing(hazard)) or self._already_warned(hazard):
                 continue
             near = float(hazard.get("distance") or math.inf) <= URGENT_WITHIN_M
             self._warn(hazard, "urgent" if near else _priority_of(hazard))

@@ -34,11 +34,9 @@ import numpy as np
 
 from app.analysis.geometry2d import nearest_in_polygon
 from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
+from app.vocabulary import FAMILY
 
 HAZARD_RANGE_M = 6.0
-FAMILY = {"step_down": "down", "stairs_down": "down", "drop_off": "down", "step_up": "up",
-          "stairs_up": "up", "ramp_up": "ramp", "ramp_down": "ramp",
-          "low_obstacle": "low_obstacle", "overhang": "overhang"}
 
 
 def _dist_to_poly(p: np.ndarray, poly: list[list[float]]) -> float:

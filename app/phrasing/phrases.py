@@ -16,14 +16,10 @@ from typing import Any, Literal
 import yaml
 
 from app.errors import ConfigError
+from app.vocabulary import AHEAD_HALF_ANGLE_DEG, DOOR_STATES, HAZARD_TYPES, OBJECT_CLASSES
 
 MESSAGES_DIR = Path(__file__).resolve().parent.parent / "messages"
 LANGUAGES = ("en", "es", "nb")
-HAZARD_TYPES = ("step_up", "step_down", "stairs_up", "stairs_down", "drop_off", "ramp_up",
-                "ramp_down", "low_obstacle", "overhang")
-OBJECT_CLASSES = ("chair", "table", "desk", "sofa", "cupboard", "shelf", "bin", "lamp",
-                  "person", "pole", "bench", "box", "unknown")
-DOOR_STATES = ("open", "closed", "unknown")
 SUMMARY_KINDS = ("hazards", "walls", "doors", "windows", "objects")
 
 Direction = Literal["clock", "sides", "degrees"]
@@ -191,7 +187,7 @@ class Phraser:
         if self.direction_style == "clock":
             return self.message("clock", clock_hour(b))
         if self.direction_style == "sides":
-            if abs(b) <= 45:
+            if abs(b) <= AHEAD_HALF_ANGLE_DEG:
                 return self.message("ahead")
             if abs(b) >= 135:
                 return self.message("behind")

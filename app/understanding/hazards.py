@@ -11,14 +11,7 @@ from app.analysis.grid import HAZARD
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.floorhazards import FloorHazard, outline
-
-# How dangerous each type is before nearness: a missed drop is the worst error there is.
-DANGER = {"drop_off": 3, "stairs_down": 3, "step_down": 2, "stairs_up": 2, "step_up": 2,
-          "low_obstacle": 2, "overhang": 2, "ramp_down": 1, "ramp_up": 1}
-AHEAD_DEG = 45.0
-
-
-DROPS = ("drop_off", "stairs_down", "step_down")
+from app.vocabulary import DANGER, DROPS, SEVERITY_RANK, URGENT_WITHIN_M, WARNING_WITHIN_M, is_ahead
 
 
 def severity(kind: str, distance: float, bearing_deg: float) -> str:
@@ -29,13 +22,13 @@ def severity(kind: str, distance: float, bearing_deg: float) -> str:
     ahead, a warning; the rest information.
     """
     score = DANGER[kind]
-    ahead = abs(bearing_deg) <= AHEAD_DEG
-    if distance <= 2.0:
+    ahead = is_ahead(bearing_deg)
+    if distance <= URGENT_WITHIN_M:
         if ahead:
             score += 2 if kind in DROPS else 1
         elif kind not in DROPS:
             score -= 1
-    elif distance > 4.0 or not ahead:
+    elif distance > WARNING_WITHIN_M or not ahead:
         score -= 1
     if score >= 4:
         return "urgent"
@@ -67,8 +60,8 @@ def finish_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         items.append(hazard_item(kind, poly, height, extra))
         if hc is not None:
             _mark(cells, FloorHazard(kind, hc, height, {}))
-    rank = {"urgent": 0, "warning": 1, "info": 2}
-    items.sort(key=lambda it: (rank[it["severity"]], -DANGER[it["type"]], it["distance"]))
+    items.sort(key=lambda it: (SEVERITY_RANK[it["severity"]], -DANGER[it["type"]],
+                               it["distance"]))
     for k, it in enumerate(items, 1):
         it["id"] = f"hazard-{k}"
     a.model["hazards"] = items
