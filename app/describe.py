@@ -19,10 +19,10 @@ def summary_lines(model: dict[str, Any], phraser: Phraser) -> list[str]:
     if floor is not None:
         kind = phraser.message(f"analyze.kind.{floor['kind']}")
         lines.append(phraser.message("analyze.floor", kind=kind,
-                                     distance=phraser.distance(model["sensor_height"])))
+                                     distance=phraser.size(model["sensor_height"])))
         if model["ceiling"] is not None:
             lines.append(phraser.message(
-                "analyze.ceiling", distance=phraser.distance(model["ceiling"]["height"])))
+                "analyze.ceiling", distance=phraser.size(model["ceiling"]["height"])))
     for kind in ("doors", "windows", "walls", "objects"):
         lines += [phraser.details(item) for item in model[kind]]
     stats = model["stats"]

@@ -7,10 +7,12 @@ language: English
 separator: ", "
 list_position: "{n} of {total}"
 
-# Distances (rounded by app/phrasing: under 1 metre in tens of centimetres, up to 10 metres
-# in half metres, then whole metres).
+# Lengths (rounded by app/phrasing: to the centimetre under 30 centimetres, to 10 centimetres
+# from there; distances of a metre or more in half metres up to 10 metres, then whole metres;
+# sizes to 10 centimetres, "1 metre 40 centimetres").
 centimetres: {one: "{n} centimetre", other: "{n} centimetres"}
 metres: {one: "{n} metre", other: "{n} metres"}
+metres_and_centimetres: {one: "{n} metre {cm} centimetres", other: "{n} metres {cm} centimetres"}
 metres_and_a_half: {one: "{n} and a half metres", other: "{n} and a half metres"}
 steps: {one: "{n} step", other: "{n} steps"}
 
@@ -34,9 +36,25 @@ hazard:
   ramp_down: Ramp down
   low_obstacle: Low obstacle
   overhang: Overhang
+# A low obstacle said as what it is (the model's object_class); others are "Low obstacle".
+low_obstacle:
+  cable: Cable
+  chair: Low chair
+  table: Low table
+  desk: Low desk
+  sofa: Low sofa
+  cupboard: Low cupboard
+  shelf: Low shelf
+  bin: Low bin
+  lamp: Low lamp
+  person: Someone low down
+  pole: Low post
+  bench: Low bench
+  box: Low box
 stair_count: {one: "{n} step", other: "{n} steps"}
 height: "{distance} high"
 depth: "{distance} deep"
+above_floor: "{distance} above the floor"
 
 # Objects.
 object:

@@ -6,6 +6,7 @@ list_position: "{n} de {total}"
 
 centimetres: {one: "{n} centímetro", other: "{n} centímetros"}
 metres: {one: "{n} metro", other: "{n} metros"}
+metres_and_centimetres: {one: "{n} metro {cm} centímetros", other: "{n} metros {cm} centímetros"}
 metres_and_a_half: {one: "{n} metro y medio", other: "{n} metros y medio"}
 steps: {one: "{n} paso", other: "{n} pasos"}
 
@@ -26,10 +27,25 @@ hazard:
   ramp_up: Rampa arriba
   ramp_down: Rampa abajo
   low_obstacle: Obstáculo bajo
-  overhang: Obstáculo a la altura de la cabeza
+  overhang: Obstáculo saliente
+low_obstacle:
+  cable: Cable
+  chair: Silla baja
+  table: Mesa baja
+  desk: Escritorio bajo
+  sofa: Sofá bajo
+  cupboard: Armario bajo
+  shelf: Estante bajo
+  bin: Papelera baja
+  lamp: Lámpara baja
+  person: Alguien agachado
+  pole: Poste bajo
+  bench: Banco bajo
+  box: Caja baja
 stair_count: {one: "{n} escalón", other: "{n} escalones"}
 height: "{distance} de alto"
 depth: "{distance} de profundidad"
+above_floor: "a {distance} del suelo"
 
 object:
   chair: Silla
@@ -244,3 +260,58 @@ analyze:
   ceiling: "Techo a {distance} sobre el suelo"
   timing: "{points} puntos, {downsampled} tras reducir, analizados en {ms} milisegundos"
   kind: {floor: suelo plano, ramp: una rampa, ground: terreno exterior}
+
+# Las escenas incluidas (scenes/<nombre>.yaml): su nombre y su descripción en español, dichos al
+# cargar la escena. Una escena que falta aquí se dice con las palabras de su propio archivo.
+scenes:
+  corridor_doors:
+    name: pasillo con puertas
+    description: >-
+      Un pasillo de 12 metros de largo y 2 metros de ancho. Hay puertas a ambos lados: la
+      primera a la derecha está abierta, la de enfrente cerrada, y hay dos más adelante. Una
+      persona está de pie delante.
+  living_room:
+    name: salón
+    description: >-
+      Un salón de 6 por 5 metros: un sofá junto a la pared izquierda, una mesa baja delante de
+      él, una lámpara en la esquina y un cable en el suelo delante a la derecha. Una ventana
+      delante.
+  office:
+    name: oficina desordenada
+    description: >-
+      Una oficina de 8 por 6 metros con dos escritorios y sus sillas, una estantería y un
+      armario junto a las paredes, papeleras, una caja en el suelo y un compañero de pie junto
+      a la puerta.
+  outdoor_kerb:
+    name: acera con bordillo
+    description: >-
+      Al aire libre, en una acera. Delante, a 2 metros y medio, un bordillo baja 15 centímetros
+      hasta la calzada; una rampa baja a la izquierda. Un poste y un banco están en la acera.
+  seminar_room:
+    name: sala de seminarios
+    description: >-
+      Una sala de seminarios de 7 por 5 metros con una mesa y sillas en el centro, un armario
+      en una esquina, una puerta cerrada delante a la derecha y una puerta abierta detrás a la
+      izquierda, dos ventanas.
+  stairs_up:
+    name: escaleras que suben
+    description: >-
+      Un vestíbulo de 7 por 5 metros. Unas escaleras de seis escalones suben delante a la
+      derecha, a partir de 2 metros y medio; un banco está junto a la pared izquierda.
+  stairwell_down:
+    name: escaleras que bajan
+    description: >-
+      Un rellano de 8 por 4 metros. Delante, a 2 metros, un tramo de cinco escalones baja; el
+      resto del rellano está despejado, con una papelera junto a la pared izquierda.
+  table_edge:
+    name: borde de la mesa
+    description: >-
+      Parte de una habitación, como la nube A del artículo: el escáner está en el borde
+      delantero de una mesa, así que el suelo detrás de ella queda oculto. Una silla delante,
+      una estantería junto a la pared derecha y una puerta delante a la izquierda.
+  two_rooms:
+    name: dos habitaciones y un paso
+    description: >-
+      Dos habitaciones una al lado de la otra, de 10 por 5 metros en total, unidas por un paso
+      en la pared que las separa, a 4 metros delante. Una mesa en la habitación del fondo y una
+      silla en esta.

@@ -6,6 +6,7 @@ list_position: "{n} av {total}"
 
 centimetres: {one: "{n} centimeter", other: "{n} centimeter"}
 metres: {one: "{n} meter", other: "{n} meter"}
+metres_and_centimetres: {one: "{n} meter og {cm} centimeter", other: "{n} meter og {cm} centimeter"}
 metres_and_a_half: {one: "{n} og en halv meter", other: "{n} og en halv meter"}
 steps: {one: "{n} skritt", other: "{n} skritt"}
 
@@ -26,10 +27,25 @@ hazard:
   ramp_up: Rampe opp
   ramp_down: Rampe ned
   low_obstacle: Lavt hinder
-  overhang: Hinder i hodehøyde
+  overhang: Utstikkende hinder
+low_obstacle:
+  cable: Ledning
+  chair: Lav stol
+  table: Lavt bord
+  desk: Lav pult
+  sofa: Lav sofa
+  cupboard: Lavt skap
+  shelf: Lav hylle
+  bin: Lav søppelbøtte
+  lamp: Lav lampe
+  person: Noen nede ved gulvet
+  pole: Lav stolpe
+  bench: Lav benk
+  box: Lav eske
 stair_count: {one: "{n} trinn", other: "{n} trinn"}
 height: "{distance} høy"
 depth: "{distance} dyp"
+above_floor: "{distance} over gulvet"
 
 object:
   chair: Stol
@@ -158,7 +174,7 @@ console:
     previous_window: forrige vindu
     level_1: neste fallkant eller trapp
     level_2: neste trinn eller rampe
-    level_3: neste lave hinder eller hinder i hodehøyde
+    level_3: neste lave hinder eller utstikkende hinder
     level_4: neste dør eller vindu
     level_5: neste vegg, etter nivå
     level_6: neste gjenstand, etter nivå
@@ -244,3 +260,53 @@ analyze:
   ceiling: "Tak {distance} over gulvet"
   timing: "{points} punkter, {downsampled} etter nedsampling, analysert på {ms} millisekunder"
   kind: {floor: plant gulv, ramp: en rampe, ground: bakken utendørs}
+
+# De medfølgende scenene (scenes/<navn>.yaml): navn og beskrivelse på norsk, sagt når scenen
+# lastes. En scene som mangler her, sies med ordene i sin egen fil.
+scenes:
+  corridor_doors:
+    name: korridor med dører
+    description: >-
+      En korridor 12 meter lang og 2 meter bred. Dører går ut til begge sider: den første til
+      høyre er åpen, den rett overfor lukket, og to til lenger fram. En person står foran.
+  living_room:
+    name: stue
+    description: >-
+      En stue på 6 ganger 5 meter: en sofa langs venstre vegg, et lavt bord foran den, en lampe
+      i hjørnet og en ledning over gulvet foran til høyre. Et vindu foran.
+  office:
+    name: rotete kontor
+    description: >-
+      Et kontor på 8 ganger 6 meter med to pulter og stolene deres, en hylle og et skap langs
+      veggene, søppelbøtter, en eske på gulvet og en kollega som står ved døra.
+  outdoor_kerb:
+    name: fortau med fortauskant
+    description: >-
+      Utendørs på et fortau. Foran, 2 og en halv meter unna, går en fortauskant 15 centimeter
+      ned til veien; en rampe går ned til venstre. En stolpe og en benk står på fortauet.
+  seminar_room:
+    name: seminarrom
+    description: >-
+      Et seminarrom på 7 ganger 5 meter med et bord og stoler i midten, et skap i et hjørne,
+      en lukket dør foran til høyre og en åpen dør bak til venstre, to vinduer.
+  stairs_up:
+    name: trapp opp
+    description: >-
+      En hall på 7 ganger 5 meter. En trapp med seks trinn går opp foran til høyre, fra 2 og en
+      halv meter unna; en benk står ved venstre vegg.
+  stairwell_down:
+    name: trapp ned
+    description: >-
+      En trappeavsats på 8 ganger 4 meter. Foran, 2 meter unna, går en trapp med fem trinn ned;
+      resten av avsatsen er fri, med en søppelbøtte ved venstre vegg.
+  table_edge:
+    name: bordkant
+    description: >-
+      En del av et rom, som sky A i artikkelen: skanneren står på forkanten av et bord, så
+      gulvet bak det er skjult. En stol står foran, en hylle ved høyre vegg og en dør foran til
+      venstre.
+  two_rooms:
+    name: to rom og en døråpning
+    description: >-
+      To rom side om side, 10 ganger 5 meter til sammen, forbundet med en døråpning i veggen
+      mellom dem, 4 meter foran. Et bord i det innerste rommet og en stol i dette.

@@ -5,9 +5,10 @@ from app.phrasing.phrases import (
     LANGUAGES,
     OBJECT_CLASSES,
     Phraser,
+    centimetres,
     clock_hour,
     load_catalogue,
 )
 
-__all__ = ["HAZARD_TYPES", "LANGUAGES", "OBJECT_CLASSES", "Phraser", "clock_hour",
-           "load_catalogue"]
+__all__ = ["HAZARD_TYPES", "LANGUAGES", "OBJECT_CLASSES", "Phraser", "centimetres",
+           "clock_hour", "load_catalogue"]

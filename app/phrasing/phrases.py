@@ -4,12 +4,18 @@ Pure logic: no speech backend, no UI, no hardware. Every word comes from
 ``app/messages/<language>.yaml``; this module only rounds numbers, picks plural forms and
 orders the parts: the hazard or thing first, then the distance, then the direction
 ("Step down, 1 metre, 12 o'clock").
+
+One rounding rule for every length said (:func:`centimetres`): to the centimetre under 30
+centimetres, to 10 centimetres from there; a distance of a metre or more is then said in half
+metres (up to 10 metres) and a size (height, depth, width, length) to 10 centimetres
+("1 metre 40 centimetres high").
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
@@ -18,9 +24,15 @@ import yaml
 from app.errors import ConfigError
 from app.vocabulary import AHEAD_HALF_ANGLE_DEG, DOOR_STATES, HAZARD_TYPES, OBJECT_CLASSES
 
-MESSAGES_DIR = Path(__file__).resolve().parent.parent / "messages"
+MESSAGES_DIR = Path(str(resources.files("app").joinpath("messages")))
+"""The catalogues, inside the installed package."""
 LANGUAGES = ("en", "es", "nb")
 SUMMARY_KINDS = ("hazards", "walls", "doors", "windows", "objects")
+LOW_OBSTACLE_CLASSES = ("cable", *OBJECT_CLASSES)
+"""What a low obstacle can be (its ``object_class``): each has its own word ("Cable", "Low
+box"); any other is a "Low obstacle"."""
+FINE_CM = 30
+"""Lengths under this many centimetres are said to the centimetre; longer ones to 10."""
 
 Direction = Literal["clock", "sides", "degrees"]
 Units = Literal["metres", "steps"]
@@ -50,6 +62,22 @@ def load_catalogue(language: str, messages_dir: Path = MESSAGES_DIR) -> dict[str
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping of message keys")
     return data
+
+
+def centimetres(metres: float) -> int:
+    """A length in whole centimetres as it is said: to the centimetre under 30 centimetres
+    (at least 1), to 10 centimetres from 30 on: 0.149 -> 15, 0.012 -> 1, 0.74 -> 70.
+
+    Args:
+        metres: the length (its sign is ignored).
+
+    Returns:
+        The centimetres to say.
+    """
+    cm = abs(float(metres)) * 100
+    if _round(cm) < FINE_CM:
+        return max(1, _round(cm))
+    return _round(cm / 10) * 10
 
 
 def clock_hour(bearing_deg: float) -> int:
@@ -149,8 +177,9 @@ class Phraser:
     def distance(self, metres: float, units: Units | None = None) -> str:
         """A distance rounded for speech, units spelled out.
 
-        Under 1 m in tens of centimetres ("40 centimetres"); up to 10 m in half metres
-        ("2 and a half metres"); then whole metres. With ``units="steps"``, whole steps.
+        Under 1 m in centimetres as :func:`centimetres` rounds them ("15 centimetres", "40
+        centimetres"); up to 10 m in half metres ("2 and a half metres"); then whole metres.
+        With ``units="steps"``, whole steps.
 
         Args:
             metres: the distance.
@@ -163,9 +192,8 @@ class Phraser:
         if (units or self.units) == "steps":
             steps = max(1, _round(metres / self.step_length_m))
             return self.message("steps", steps)
-        if metres < 0.95:
-            cm = max(10, _round(metres * 10) * 10)
-            return self.message("centimetres", cm)
+        if centimetres(metres) < 100:
+            return self.message("centimetres", centimetres(metres))
         if metres < 9.75:
             halves = _round(metres * 2)
             whole, half = divmod(halves, 2)
@@ -240,13 +268,23 @@ class Phraser:
             The phrase.
         """
         kind = item.get("type", "")
-        word = self.message(f"hazard.{kind}") if kind in HAZARD_TYPES else self.message(
-            "hazard.low_obstacle")
-        parts = [word, *self._where(item)]
+        parts = [self.hazard_word(item), *self._where(item)]
         steps = item.get("steps")
         if kind.startswith("stairs") and isinstance(steps, int) and steps > 0:
             parts.append(self.message("stair_count", steps))
         return self._finish(parts, index, total)
+
+    def hazard_word(self, item: Mapping[str, Any]) -> str:
+        """The word a hazard starts with: its type ("Step down"), or for a low obstacle what
+        it is when the model says (``object_class``): "Cable", "Low box"; an unknown type is a
+        low obstacle."""
+        kind = item.get("type", "")
+        if kind not in HAZARD_TYPES:
+            kind = "low_obstacle"
+        what = item.get("object_class")
+        if kind == "low_obstacle" and what in LOW_OBSTACLE_CLASSES and what != "unknown":
+            return self.message(f"low_obstacle.{what}")
+        return self.message(f"hazard.{kind}")
 
     def object(self, item: Mapping[str, Any], index: int | None = None,
                total: int | None = None) -> str:
@@ -298,8 +336,7 @@ class Phraser:
         """The word for an item alone, without distance or direction: "Open door", "Chair"."""
         kind = self.kind_of(item)
         if kind == "hazard":
-            hazard = item.get("type", "")
-            return self.message(f"hazard.{hazard if hazard in HAZARD_TYPES else 'low_obstacle'}")
+            return self.hazard_word(item)
         if kind == "object":
             cls = item.get("class", "unknown")
             return self.message(f"object.{cls if cls in OBJECT_CLASSES else 'unknown'}")
@@ -314,7 +351,8 @@ class Phraser:
         return getattr(self, self.kind_of(item))(item, index, total)
 
     def details(self, item: Mapping[str, Any]) -> str:
-        """The item's phrase and its size: height of a step, width of a door, sill height.
+        """The item's phrase and its size: height of a step, width of a door, sill height; for
+        an overhang how high above the floor it is.
 
         Args:
             item: any scene-model item.
@@ -326,17 +364,66 @@ class Phraser:
         kind = self.kind_of(item)
         height = item.get("height")
         if kind == "hazard" and isinstance(height, int | float) and height:
-            key = "depth" if height < 0 else "height"
-            parts.append(self.message(key, distance=self._size(abs(height))))
+            key = ("above_floor" if item.get("type") == "overhang" else
+                   "depth" if height < 0 else "height")
+            parts.append(self.message(key, distance=self.size(height)))
         if kind in ("door", "window") and isinstance(item.get("width"), int | float):
-            parts.append(self.message("width", distance=self._size(item["width"])))
+            parts.append(self.message("width", distance=self.size(item["width"])))
         if kind == "window" and isinstance(item.get("sill_height"), int | float):
-            parts.append(self.message("sill", distance=self._size(item["sill_height"])))
+            parts.append(self.message("sill", distance=self.size(item["sill_height"])))
         return self._join(parts)
 
-    def _size(self, metres: float) -> str:
-        """A size is always in metres or centimetres, never in steps."""
-        return self.distance(metres, units="metres")
+    def size(self, metres: float) -> str:
+        """A height, depth, width or length, never in steps, rounded by :func:`centimetres`:
+        "15 centimetres", "70 centimetres", "1 metre", "2 metres 10 centimetres".
+
+        Args:
+            metres: the size (its sign is ignored: say "deep" or "high" around it).
+
+        Returns:
+            The phrase.
+        """
+        cm = centimetres(metres)
+        if cm < 100:
+            return self.message("centimetres", cm)
+        whole, rest = divmod(cm, 100)
+        if rest == 0:
+            return self.message("metres", whole)
+        return self.message("metres_and_centimetres", whole, cm=rest)
+
+    # -- scenes ------------------------------------------------------------------------
+
+    def scene_name(self, stem: str, name: str) -> str:
+        """A scene's name in the catalogue's language: ``scenes.<stem>.name`` when the
+        catalogue translates the scene (the file ``scenes/<stem>.yaml``), else ``name`` (the
+        scene file's own words)."""
+        return self._scene_text(stem, "name", name)
+
+    def scene_description(self, stem: str, description: str) -> str:
+        """A scene's description in the catalogue's language (as :meth:`scene_name`)."""
+        return self._scene_text(stem, "description", description)
+
+    def scene_intro(self, stem: str, name: str, description: str = "") -> str:
+        """What is said when a scene is loaded: "Simulated scene: living room. A living room 6
+        by 5 metres: ...", in the catalogue's language when it translates the scene.
+
+        Args:
+            stem: the scene file's name without ``.yaml`` (``living_room``).
+            name: the scene file's ``name``.
+            description: the scene file's ``description`` ("" says the name only).
+
+        Returns:
+            The line to say.
+        """
+        head = self.message("console.source.scene", name=self.scene_name(stem, name))
+        text = " ".join(self.scene_description(stem, description).split())
+        return self.message("console.join").join([head, text]) if text else head
+
+    def _scene_text(self, stem: str, field: str, given: str) -> str:
+        scenes = self._cat.get("scenes")
+        entry = scenes.get(stem) if isinstance(scenes, Mapping) else None
+        text = entry.get(field) if isinstance(entry, Mapping) else None
+        return str(text) if text else given
 
     # -- summaries and errors ----------------------------------------------------------
 

@@ -83,7 +83,7 @@ def test_details_of_the_current_item(harness, make_model, wait_for):
     h.press("d", said="1 of 2")
     h.press("enter", said="Open door, 2 metres, 8 o'clock, 80 centimetres wide")
     h.press("h", said="1 of 2")
-    h.press("enter", said="Stairs down, 2 metres, 12 o'clock, 4 steps, 20 centimetres deep")
+    h.press("enter", said="Stairs down, 2 metres, 12 o'clock, 4 steps, 17 centimetres deep")
     h.press("o", said="1 of 6")
     h.press("enter", said="Lamp, 1 and a half metres, 9 o'clock, 50 centimetres long, "
                           "50 centimetres wide, 90 centimetres high")

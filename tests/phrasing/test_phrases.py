@@ -7,12 +7,13 @@ import subprocess
 import sys
 
 import pytest
+import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
 from app.config import ROOT
 from app.errors import ConfigError
-from app.phrasing import HAZARD_TYPES, LANGUAGES, OBJECT_CLASSES, Phraser, clock_hour
+from app.phrasing import HAZARD_TYPES, LANGUAGES, OBJECT_CLASSES, Phraser, centimetres, clock_hour
 from app.phrasing.phrases import load_catalogue
 
 BARE_UNIT = re.compile(r"\d\s*(m|cm)\b|\bm\b")
@@ -102,8 +103,13 @@ def test_position_in_a_list():
 
 
 @pytest.mark.parametrize(("metres", "en", "es", "nb"), [
-    (0.04, "10 centimetres", "10 centímetros", "10 centimeter"),
+    (0.04, "4 centimetres", "4 centímetros", "4 centimeter"),
+    (0.001, "1 centimetre", "1 centímetro", "1 centimeter"),
+    (0.149, "15 centimetres", "15 centímetros", "15 centimeter"),
+    (0.294, "29 centimetres", "29 centímetros", "29 centimeter"),
+    (0.296, "30 centimetres", "30 centímetros", "30 centimeter"),
     (0.4, "40 centimetres", "40 centímetros", "40 centimeter"),
+    (0.94, "90 centimetres", "90 centímetros", "90 centimeter"),
     (0.96, "1 metre", "1 metro", "1 meter"),
     (1.5, "1 and a half metres", "1 metro y medio", "1 og en halv meter"),
     (2.0, "2 metres", "2 metros", "2 meter"),
@@ -165,7 +171,7 @@ def test_scan_summary_and_errors(phraser):
 def test_details_add_sizes_never_in_steps():
     p = Phraser("en", units="steps")
     assert p.details({"type": "step_down", "distance": 1.4, "bearing_deg": 0,
-                      "height": -0.15}).endswith("20 centimetres deep")
+                      "height": -0.15}).endswith("15 centimetres deep")
     assert p.details({"id": "door-1", "state": "closed", "center": [1.4, 0],
                       "width": 0.9}) == "Closed door, 2 steps, 12 o'clock, 90 centimetres wide"
 
@@ -176,9 +182,104 @@ def test_catalogues_have_the_same_keys_and_placeholders():
             return {k for key, v in node.items() for k in shape(v, f"{prefix}{key}.")}
         return {prefix + ",".join(sorted(re.findall(r"\{(\w+)\}", str(node))))}
 
-    shapes = {lang: shape({k: v for k, v in load_catalogue(lang).items() if k != "language"})
+    shapes = {lang: shape({k: v for k, v in load_catalogue(lang).items()
+                           if k not in ("language", "scenes")})
               for lang in LANGUAGES}
     assert shapes["es"] == shapes["en"] == shapes["nb"]
+
+
+@pytest.mark.parametrize(("metres", "cm"), [(0.0, 1), (0.012, 1), (0.149, 15), (0.2949, 29),
+                                            (0.295, 30), (0.344, 30), (0.35, 40), (-0.74, 70),
+                                            (1.449, 140), (2.96, 300)])
+def test_one_rounding_rule_to_the_centimetre_under_30(metres, cm):
+    assert centimetres(metres) == cm
+
+
+def test_sizes_to_the_centimetre_under_30_then_to_10():
+    en = Phraser("en")
+    assert [en.size(v) for v in (0.012, 0.149, 0.7, 1.0, 1.43, 2.06, -0.2)] == [
+        "1 centimetre", "15 centimetres", "70 centimetres", "1 metre",
+        "1 metre 40 centimetres", "2 metres 10 centimetres", "20 centimetres"]
+    assert Phraser("es").size(1.43) == "1 metro 40 centímetros"
+    assert Phraser("nb").size(2.06) == "2 meter og 10 centimeter"
+    # a distance of a metre or more stays in half metres; under a metre it rounds as a size
+    assert en.distance(1.43) == "1 and a half metres"
+    assert [en.distance(v) for v in (0.012, 0.149, 0.7)] == [en.size(v) for v in
+                                                          (0.012, 0.149, 0.7)]
+
+
+def test_the_issue_s_kerb_and_cable_are_said_to_the_centimetre():
+    en = Phraser("en")
+    kerb = {"type": "step_down", "distance": 2.5, "bearing_deg": 0, "height": -0.149}
+    cable = {"type": "low_obstacle", "object_class": "cable", "distance": 1.5,
+             "bearing_deg": -30, "height": 0.012}
+    assert en.details(kerb) == "Step down, 2 and a half metres, 12 o'clock, 15 centimetres deep"
+    assert en.details(cable) == "Cable, 1 and a half metres, 1 o'clock, 1 centimetre high"
+
+
+def test_a_low_obstacle_is_said_as_what_it_is(phraser):
+    low = {"type": "low_obstacle", "distance": 1.0, "bearing_deg": 0}
+    generic = phraser.message("hazard.low_obstacle")
+    assert phraser.hazard(low).startswith(generic + ", ")
+    box = phraser.hazard({**low, "object_class": "box"})
+    cable = phraser.hazard({**low, "object_class": "cable"})
+    assert box.startswith(phraser.message("low_obstacle.box") + ", ")
+    assert cable.startswith(phraser.message("low_obstacle.cable") + ", ")
+    assert len({generic, phraser.message("low_obstacle.box"),
+                phraser.message("low_obstacle.cable")}) == 3
+    assert phraser.hazard({**low, "object_class": "unknown"}).startswith(generic + ", ")
+    assert phraser.hazard({**low, "object_class": "piano"}).startswith(generic + ", ")
+    assert phraser.label({**low, "object_class": "cable"}) == phraser.message(
+        "low_obstacle.cable")
+    # the class names a low obstacle only: an overhang over a table is still an overhang
+    over = phraser.hazard({"type": "overhang", "object_class": "table", "distance": 1,
+                           "bearing_deg": 0})
+    assert over.startswith(phraser.message("hazard.overhang") + ", ")
+    en = Phraser("en")
+    assert en.hazard({**low, "object_class": "cable"}) == "Cable, 1 metre, 12 o'clock"
+    assert en.hazard({**low, "object_class": "box"}) == "Low box, 1 metre, 12 o'clock"
+
+
+def test_an_overhang_says_how_high_above_the_floor_not_head_height():
+    item = {"type": "overhang", "object_class": "table", "distance": 2.0, "bearing_deg": 0,
+            "height": 0.72}
+    assert Phraser("en").details(item) == \
+        "Overhang, 2 metres, 12 o'clock, 70 centimetres above the floor"
+    assert Phraser("es").details(item) == \
+        "Obstáculo saliente, 2 metros, a las 12, a 70 centímetros del suelo"
+    assert Phraser("nb").details(item) == \
+        "Utstikkende hinder, 2 meter, klokka 12, 70 centimeter over gulvet"
+    for lang in LANGUAGES:     # no "head height" for something at any height
+        text = Phraser(lang).details(item).casefold()
+        assert not any(w in text for w in ("head", "cabeza", "hode"))
+
+
+def test_scene_names_and_descriptions_are_translated_and_spoken():
+    scenes = sorted((ROOT / "scenes").glob("*.yaml"))
+    assert scenes
+    for path in scenes:
+        scene = yaml.safe_load(path.read_text(encoding="utf-8"))
+        own_name, own_text = scene["name"], scene["description"]
+        en = Phraser("en").scene_intro(path.stem, own_name, own_text)
+        assert en == f"Simulated scene: {own_name}. " + " ".join(own_text.split())
+        for lang in ("es", "nb"):
+            p = Phraser(lang)
+            intro = p.scene_intro(path.stem, own_name, own_text)
+            name = p.scene_name(path.stem, own_name)
+            description = p.scene_description(path.stem, own_text)
+            assert name != own_name and description != own_text, (lang, path)
+            assert intro.startswith(p.message("console.source.scene", name=name)), intro
+            assert " ".join(description.split()) in intro
+    # every translated scene is a bundled one, with a name and a description
+    for lang in ("es", "nb"):
+        for stem, entry in load_catalogue(lang)["scenes"].items():
+            assert (ROOT / "scenes" / f"{stem}.yaml").is_file(), (lang, stem)
+            assert entry["name"].strip() and entry["description"].strip()
+    # a scene the catalogue does not know keeps its own words; no description, the name only
+    es = Phraser("es")
+    assert es.scene_intro("my_kitchen", "my kitchen", "A small kitchen.") == \
+        "Escena simulada: my kitchen. A small kitchen."
+    assert es.scene_intro("my_kitchen", "my kitchen") == "Escena simulada: my kitchen"
 
 
 def test_bad_settings_are_config_errors():
