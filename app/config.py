@@ -76,6 +76,7 @@ class AnalysisConfig:
     ransac_method: Literal["local", "open3d"]
     voxel_size_m: float = _rng(0.005, 1)
     voxel_max_fraction: float = _rng(0.01, 1)
+    voxel_keep_points: int = _rng(0)
     ransac_distance_m: float = _rng(0.001, 0.5)
     ransac_iterations: int = _rng(10, 100000)
     ransac_sample_points: int = _rng(100, 1000000)
@@ -94,6 +95,8 @@ class AnalysisConfig:
     min_obstacle_points: int = _rng(1)
     seed: int = _rng(0)
     threads: int = _rng(0, 256)
+    gravity: tuple[float, float, float] = _rng()
+    forward: tuple[float, float, float] = _rng()
     # the detectors' thresholds, group by group (checked by app.understanding.params)
     detectors: dict[str, Any] = field(default_factory=dict)
 

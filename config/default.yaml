@@ -76,6 +76,8 @@ analysis:
   # ... made coarser, when needed, until at most this fraction of the points is kept
   # (sparse outdoor clouds); 1.0 keeps the voxel size fixed.
   voxel_max_fraction: 0.3
+  # ... unless it keeps no more than this many points (a sparse lidar frame keeps its detail).
+  voxel_keep_points: 100000
   # RANSAC: a point within this distance (metres) of a plane is one of its inliers.
   ransac_distance_m: 0.03
   # RANSAC hypotheses per plane (all are evaluated: probability 1.0, deterministic).
@@ -113,6 +115,12 @@ analysis:
   seed: 0
   # Threads for Open3D (0: all cores).
   threads: 0
+  # Gravity (pointing down) in the sensor's frame, for every cloud analysed, as --gravity;
+  # [0, 0, 0]: not given (a scene or the scanner's mount gives its own; else "up" above).
+  gravity: [0.0, 0.0, 0.0]
+  # Forward in the sensor's frame, as --forward: ahead is its projection on the floor;
+  # [0, 0, 0]: not given (the source's own, else the sensor's x axis).
+  forward: [0.0, 0.0, 0.0]
   # The detectors' thresholds, one group per detector (app/understanding/params.py); each
   # name ends in its unit: _m metres, _m2 square metres, _deg degrees, _cells floor-map cells.
   detectors:
@@ -151,14 +159,6 @@ analysis:
       # A step's or kerb's height is measured from the local ground this far (metres) on
       # each side of its edge.
       kerb_side_m: 0.3
-    # How urgent a hazard is.
-    severity:
-      # Within this many degrees of straight ahead is "ahead".
-      ahead_deg: 45.0
-      # A drop this close ahead (metres) is urgent, and anything this close ahead a warning.
-      near_m: 2.0
-      # A dangerous hazard up to this far ahead (metres) is a warning.
-      far_m: 4.0
 
 speech:
   # espeak (the espeak-ng program), speechd (speech-dispatcher), text (print only),

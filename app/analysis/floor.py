@@ -58,13 +58,40 @@ def up_hint(planes: list[Plane], cfg: AnalysisConfig,
     return np.array([0.0, 0.0, 1.0])
 
 
-def _near_support(points: np.ndarray, plane: Plane) -> int:
-    """How many of the plane's points lie within NEAR_RADIUS_M of the scanner's foot on it."""
+def lowest_ray_deg(points: np.ndarray, up: np.ndarray) -> float:
+    """How far below level (degrees) the sensor's lowest rays look, from its returns.
+
+    A robust minimum (the 0.2th percentile of the returns' elevations, so a few stray points
+    do not count): about 90 for a spinning laser that sees its own foot, about 25 for a
+    Velodyne, the lower edge of the field of view for a depth camera.
+    """
+    if len(points) == 0:
+        return 90.0
+    rng = np.linalg.norm(points, axis=1)
+    ok = rng > 1e-6
+    el = np.degrees(np.arcsin(np.clip(points[ok] @ up / rng[ok], -1.0, 1.0)))
+    return float(-np.percentile(el, 0.2)) if len(el) else 90.0
+
+
+def near_radius(height: float, lowest_deg: float) -> float:
+    """The radius about the sensor's foot where a floor ``height`` below must be seen.
+
+    The lowest ray meets that floor ``height / tan(lowest)`` from the foot (no floor is seen
+    nearer: a Velodyne 1.7 m up sees none within about 4 m); the floor's support is counted
+    over NEAR_RADIUS_M beyond that ring.
+    """
+    depression = np.deg2rad(min(max(lowest_deg, 1.0), 90.0))
+    ring = 0.0 if depression >= np.deg2rad(89.0) else max(height, 0.0) / np.tan(depression)
+    return float(min(ring, 50.0) + NEAR_RADIUS_M)
+
+
+def _near_mask(points: np.ndarray, plane: Plane, radius: float) -> np.ndarray:
+    """Which of the plane's points lie within ``radius`` of the scanner's foot on it."""
     pts = points[plane.inliers]
     foot = -plane.offset * plane.normal
     rel = pts - foot
     rel -= np.outer(rel @ plane.normal, plane.normal)
-    return int((np.einsum("ij,ij->i", rel, rel) < NEAR_RADIUS_M**2).sum())
+    return np.einsum("ij,ij->i", rel, rel) < radius**2
 
 
 def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
@@ -91,8 +118,12 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         c = float(p.normal @ up)
         roles.append("wall" if abs(c) < sin_v else "other")
 
+    lowest = lowest_ray_deg(points, up)
+    radius = {i: near_radius(p.offset, lowest) for i, p in enumerate(oriented)}
+
     def best(cands: list[int]) -> int | None:
-        scored = [(_near_support(points, oriented[i]), -oriented[i].offset, i) for i in cands]
+        scored = [(int(_near_mask(points, oriented[i], radius[i]).sum()), -oriented[i].offset, i)
+                  for i in cands]
         scored = [s for s in scored if s[0] >= max(20, cfg.min_plane_points // 4)]
         return max(scored)[2] if scored else None
 
@@ -114,10 +145,7 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         roles[chosen] = "floor"
         p = oriented[chosen]
         pts = points[p.inliers]
-        foot = -p.offset * p.normal
-        rel = pts - foot
-        rel -= np.outer(rel @ p.normal, p.normal)
-        near = np.einsum("ij,ij->i", rel, rel) < (2 * NEAR_RADIUS_M) ** 2
+        near = _near_mask(points, p, radius[chosen] + NEAR_RADIUS_M)
         normal, offset = fit_plane(pts[near] if near.sum() >= 50 else pts)
         if normal @ up < 0:
             normal, offset = -normal, -offset
@@ -128,13 +156,43 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
     return roles, floor, ceiling
 
 
-def user_frame(floor: Floor) -> UserFrame:
+FORWARD_MIN_DEG = 20.0    # a forward closer than this to the vertical cannot tell ahead
+
+
+def forward_error(forward: np.ndarray, up: np.ndarray) -> str | None:
+    """Why ``forward`` cannot tell ahead with ``up`` (within FORWARD_MIN_DEG of the vertical,
+    either way), or None when it can."""
+    f = np.asarray(forward, dtype=np.float64)
+    u = np.asarray(up, dtype=np.float64)
+    cos = abs(float(f @ u)) / max(float(np.linalg.norm(f) * np.linalg.norm(u)), 1e-12)
+    angle = float(np.degrees(np.arccos(min(cos, 1.0))))
+    if angle < FORWARD_MIN_DEG:
+        return (f"it is {angle:.0f} degrees from the vertical, so it tells no way along the "
+                f"floor; expected a direction at least {FORWARD_MIN_DEG:.0f} degrees from "
+                "gravity")
+    return None
+
+
+def user_frame(floor: Floor, forward: np.ndarray | None = None) -> UserFrame:
     """The user frame of ``scene-model.md``: origin on the floor below the scanner, z the floor
-    normal, x the sensor's forward axis projected on the floor, y = z x x (left)."""
+    normal, x ahead: ``forward`` (sensor frame; the sensor's x axis when None) projected on the
+    floor, y = z x x (left).
+
+    Raises:
+        ValueError: ``forward`` lies within FORWARD_MIN_DEG of the floor's normal.
+    """
     z = floor.normal
-    x = np.array([1.0, 0.0, 0.0]) - z[0] * z
-    if np.linalg.norm(x) < 1e-6:       # the sensor looks straight down: take its y instead
-        x = np.array([0.0, 1.0, 0.0]) - z[1] * z
+    if forward is not None:
+        why = forward_error(forward, z)
+        if why is not None:
+            raise ValueError(why)
+        f = np.asarray(forward, dtype=np.float64)
+        x = f / np.linalg.norm(f)
+        x = x - (x @ z) * z
+    else:
+        x = np.array([1.0, 0.0, 0.0]) - z[0] * z
+        if np.linalg.norm(x) < 1e-6:       # the sensor looks straight down: take its y instead
+            x = np.array([0.0, 1.0, 0.0]) - z[1] * z
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
     return UserFrame(axes=np.stack([x, y, z]), origin=-floor.offset * z)

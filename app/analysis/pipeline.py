@@ -18,13 +18,14 @@ from typing import Any
 
 import numpy as np
 
-from app.analysis.floor import assign_roles, up_hint, user_frame
+from app.analysis.floor import assign_roles, forward_error, up_hint, user_frame
 from app.analysis.grid import project
 from app.analysis.planes import Plane, detect_planes
 from app.analysis.result import Analysis, Detector
 from app.analysis.voxel import voxel_downsample
 from app.analysis.walls import wall_items, wall_segments
 from app.config import AnalysisConfig
+from app.errors import InputError
 
 SCHEMA = "guidedog.scene-model/1"
 UP_SEARCH_DEG = 20.0      # how far off level the floor is looked for before "up" is known
@@ -35,7 +36,8 @@ def _r(v: float, nd: int = 4) -> float:
 
 
 def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
-            gravity: np.ndarray | None = None, fast: bool = False,
+            gravity: np.ndarray | None = None, forward: np.ndarray | None = None,
+            fast: bool = False,
             detectors: tuple[Detector, ...] = (),
             load_ms: float | None = None) -> Analysis:
     """Analyse one sensor-frame cloud.
@@ -45,6 +47,8 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         cfg: the analysis settings.
         source: ``{"kind": scene|file|scanner, "name": ...}`` for the model.
         gravity: an optional gravity vector (pointing down) in the sensor frame.
+        forward: an optional forward vector in the sensor frame: ahead is its projection on
+            the floor (else the sensor's x axis).
         fast: stop once the floor and the map are known.
         detectors: functions run after the walls, each adding to the model (none by default:
             :func:`app.understanding.understand` passes the scene-understanding ones; none run
@@ -53,9 +57,15 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
 
     Returns:
         The :class:`Analysis`; ``analysis.model`` is the scene model.
+
+    Raises:
+        InputError: ``forward`` lies within 20 degrees of the vertical (of gravity when given,
+            else of the floor found).
     """
     t_start = time.perf_counter()
     timings: dict[str, float] = {}
+    if forward is not None and gravity is not None:
+        _check_forward(forward, gravity)
 
     def lap(name: str, t0: float) -> float:
         now = time.perf_counter()
@@ -94,7 +104,9 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     if first is not None:
         up = first.normal
     roles, floor, ceiling = assign_roles(down, planes, up, cfg)
-    frame = user_frame(floor) if floor is not None else None
+    if forward is not None and floor is not None:
+        _check_forward(forward, floor.normal)
+    frame = user_frame(floor, forward) if floor is not None else None
     t = lap("floor", t)
 
     analysis = Analysis(model={}, points=down, planes=planes, roles=roles, floor=floor,
@@ -111,7 +123,7 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         analysis.grid = project(analysis.full_user_points, cfg)
     t = lap("projection", t)
 
-    if frame is not None and not fast:
+    if frame is not None and floor is not None and analysis.user_points is not None and not fast:
         vertical = [k for k, r in enumerate(roles) if r == "wall"]
         ceiling_h = (floor.offset - planes[ceiling].oriented(floor.normal).offset
                      if ceiling is not None else None)
@@ -130,12 +142,21 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     return analysis
 
 
+def _check_forward(forward: np.ndarray, vertical: np.ndarray) -> None:
+    why = forward_error(forward, vertical)
+    if why is not None:
+        f = ",".join(f"{float(v):g}" for v in forward)
+        raise InputError(f"forward {f}: {why}")
+
+
 def downsample(points: np.ndarray, cfg: AnalysisConfig) -> tuple[np.ndarray, float]:
     """Voxel-grid downsampling to at most ``voxel_max_fraction`` of the points (paper step 1).
 
     The voxel starts at ``voxel_size_m`` and grows, at most five times, by the square root of
     the excess (surfaces keep points in proportion to 1 / voxel^2, sparse far points do not:
-    so at least by a tenth) while too many are kept.
+    so at least by a tenth) while too many are kept: more than ``voxel_max_fraction`` of the
+    points and more than ``voxel_keep_points`` (a sparse lidar frame is not made coarser,
+    which would break its road into pieces).
 
     Returns:
         The centroids and the voxel size used.
@@ -144,7 +165,7 @@ def downsample(points: np.ndarray, cfg: AnalysisConfig) -> tuple[np.ndarray, flo
     down, _ = voxel_downsample(points, size)
     for _ in range(5):
         ratio = len(down) / max(len(points), 1)
-        if ratio <= cfg.voxel_max_fraction:
+        if ratio <= cfg.voxel_max_fraction or len(down) <= cfg.voxel_keep_points:
             break
         size *= max(1.1, 1.05 * np.sqrt(ratio / cfg.voxel_max_fraction))
         down, _ = voxel_downsample(points, size)

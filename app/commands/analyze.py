@@ -19,9 +19,14 @@ def add_source_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gravity", metavar="X,Y,Z",
                    help="gravity (pointing down) in the cloud's frame, for clouds whose z is "
                         "not up, e.g. 0,1,0 for a depth camera with y down")
+    p.add_argument("--forward", metavar="X,Y,Z",
+                   help="the way the user faces in the cloud's frame: ahead (12 o'clock) is "
+                        "its projection on the floor, e.g. 0,0,1 for a depth camera looking "
+                        "along z (default: the sensor's x axis)")
 
 
-def parse_gravity(text: str | None) -> np.ndarray | None:
+def parse_vector(text: str | None, flag: str = "--gravity") -> np.ndarray | None:
+    """A vector flag's ``X,Y,Z`` (None when not given); InputError naming the flag if bad."""
     if text is None:
         return None
     try:
@@ -29,8 +34,29 @@ def parse_gravity(text: str | None) -> np.ndarray | None:
     except ValueError:
         g = np.zeros(0)
     if g.shape != (3,) or not np.isfinite(g).all() or np.linalg.norm(g) == 0:
-        raise InputError(f"--gravity {text}: expected three numbers X,Y,Z, not all zero")
+        raise InputError(f"{flag} {text}: expected three numbers X,Y,Z, not all zero")
     return g
+
+
+def parse_gravity(text: str | None) -> np.ndarray | None:
+    """The ``--gravity`` flag's vector, or None."""
+    return parse_vector(text, "--gravity")
+
+
+def scan_frame(args: argparse.Namespace, config: Config,
+               scan: object) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Gravity and forward for one scan: the flags, else the configuration's
+    (``analysis.gravity``, ``analysis.forward``; zero means not given), else the source's own
+    (a scene or the scanner's mount), else None."""
+    out = []
+    for name in ("gravity", "forward"):
+        vec = parse_vector(getattr(args, name, None), f"--{name}")
+        if vec is None and any(getattr(config.analysis, name)):
+            vec = np.asarray(getattr(config.analysis, name), dtype=np.float64)
+        if vec is None and getattr(scan, name, None) is not None:
+            vec = np.asarray(getattr(scan, name), dtype=np.float64)
+        out.append(vec)
+    return out[0], out[1]
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -60,10 +86,12 @@ def run(config: Config, args: argparse.Namespace) -> int:
 
     if args.map and not args.map.lower().endswith(".png"):
         raise InputError(f"--map {args.map}: expected a .png file name")
-    gravity = parse_gravity(args.gravity)
+    parse_vector(args.gravity, "--gravity")
+    parse_vector(args.forward, "--forward")         # bad flags fail before the scan
     scan = acquire(args.source or default_source(config), config)
+    gravity, forward = scan_frame(args, config, scan)
     result = understand(scan.points, config.analysis, source=scan.source, gravity=gravity,
-                     fast=args.fast, load_ms=scan.load_ms)
+                        forward=forward, fast=args.fast, load_ms=scan.load_ms)
     model = result.model
     text = json.dumps(model, indent=None, separators=(",", ":"))
     if args.out:

@@ -39,20 +39,10 @@ class FloorHazardParams:
 
 
 @dataclass(frozen=True)
-class SeverityParams:
-    """How urgent a hazard is from its danger, distance and bearing (``hazards.py``)."""
-
-    ahead_deg: float = _rng(1, 180)                # within this of straight ahead is "ahead"
-    near_m: float = _rng(0.1, 20)                  # a drop this close ahead is urgent
-    far_m: float = _rng(0.1, 50)                   # a dangerous one up to this far ahead warns
-
-
-@dataclass(frozen=True)
 class DetectorParams:
     """Every detector's parameter group, as ``analysis.detectors`` in the configuration."""
 
     floor_hazards: FloorHazardParams
-    severity: SeverityParams
 
 
 def detector_params(cfg: AnalysisConfig) -> DetectorParams:

@@ -17,9 +17,8 @@ def test_defaults_come_from_the_configuration_and_are_frozen(config):
     assert isinstance(p, DetectorParams)
     assert p.floor_hazards.rise_min_m < p.floor_hazards.rise_max_m
     assert p.floor_hazards.run_min_m < p.floor_hazards.run_max_m
-    assert p.severity.near_m < p.severity.far_m
     with pytest.raises(dataclasses.FrozenInstanceError):
-        p.severity.near_m = 9.0  # type: ignore[misc]
+        p.floor_hazards.deep_m = 9.0  # type: ignore[misc]
 
 
 def test_a_config_file_changes_one_threshold(tmp_path, config):
@@ -34,7 +33,7 @@ def test_a_config_file_changes_one_threshold(tmp_path, config):
     ("floor_hazards", {"min_step_m": -1.0}, "out of range"),
     ("floor_hazards", {"min_step_m": "high"}, "expected a number"),
     ("floor_hazards", {"colour": 1}, "unknown key"),
-    ("severity", {"ahead_deg": 500.0}, "out of range"),
+    ("floor_hazards", {"merge_cells": 2.5}, "whole number"),
 ])
 def test_a_bad_threshold_is_one_line_naming_its_key(config, group, values, words):
     base = {k: dict(v) for k, v in config.analysis.detectors.items()}
