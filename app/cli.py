@@ -17,13 +17,23 @@ from collections.abc import Sequence
 from typing import Any
 
 from app import __version__
-from app.commands import analyze, bench, browse, evaluate, hardware, simulate, trial, voices
+from app.commands import (
+    analyze,
+    bench,
+    browse,
+    evaluate,
+    generate,
+    hardware,
+    simulate,
+    trial,
+    voices,
+)
 from app.config import Config, load_config
 from app.errors import GuidedogError, InputError
 from app.signals import Terminated, terminations_raise
 
 # Modules that register subcommands, in the order ``--help`` lists them.
-COMMAND_MODULES = (browse, analyze, simulate, evaluate, hardware, trial, bench, voices)
+COMMAND_MODULES = (browse, analyze, simulate, evaluate, generate, hardware, trial, bench, voices)
 
 log = logging.getLogger("guidedog")
 

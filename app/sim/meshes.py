@@ -31,6 +31,7 @@ class Part:
     triangles: np.ndarray
     label: str
     instance: str
+    glass: bool = False     # most beams pass it (a glass door's leaf, a window's pane)
 
 
 def _rot_z(yaw_deg: float) -> np.ndarray:
@@ -116,7 +117,23 @@ def _object_pieces(obj: SceneObject) -> list[tuple[np.ndarray, np.ndarray]]:
         for sx in (-1, 1):                                           # short feet
             for sy in (-1, 1):
                 add_box(sx * (hl - 0.08), sy * (hw - 0.08), 0, 0.05, 0.05, 0.05)
-    elif cls == "cupboard" or cls == "box":
+    elif cls in ("cupboard", "box", "bag"):
+        add_box(0, 0, 0, length, width, height)
+    elif cls in ("wardrobe", "nightstand"):
+        add_box(0, 0.01, 0, length - 0.04, width - 0.04, 0.06)      # a recessed plinth
+        add_box(0, 0, 0.06, length, width, height)
+    elif cls == "bed":
+        frame = min(0.3, height * 0.55)
+        for sx in (-1, 1):                                           # four short legs
+            for sy in (-1, 1):
+                add_box(sx * (hl - 0.04), sy * (hw - 0.04), 0, 0.06, 0.06, 0.12)
+        add_box(0, 0, 0.12, length, width, frame)
+        add_box(0.02, 0, frame, length - 0.06, width - 0.06, height)  # the mattress
+        add_box(-hl + 0.03, 0, 0, 0.06, width, max(height + 0.35, 0.9))  # the headboard
+    elif cls == "shoes":
+        for sy in (-1, 1):
+            add_box(0, sy * width / 4, 0, length, width * 0.4, height)
+    elif cls == "sign":
         add_box(0, 0, 0, length, width, height)
     elif cls == "shelf":
         for sx in (-1, 1):
@@ -149,7 +166,7 @@ def _object_pieces(obj: SceneObject) -> list[tuple[np.ndarray, np.ndarray]]:
 def object_parts(obj: SceneObject, index: int) -> Part:
     """The mesh of one object, placed in the world."""
     v, t = _merge(_object_pieces(obj))
-    v = v @ _rot_z(obj.yaw).T + [obj.position[0], obj.position[1], 0.0]
+    v = v @ _rot_z(obj.yaw).T + [obj.position[0], obj.position[1], obj.elevation]
     return Part(v, t, obj.cls, f"object-{index}")
 
 
@@ -356,6 +373,12 @@ def room_parts(scene: Scene) -> list[Part]:
         for k, o in enumerate(ops):
             parts.append(_opening_part(o, a, u, out, t, f"{o.type}-{w}-{k}"))
     if room.ceiling:
+            if o.type == "window":
+                mid = a + u * o.at + out * t / 2.0
+                v, tri = box((mid[0], mid[1], (o.sill + o.top) / 2.0),
+                             (o.width - 0.1, 0.01, o.top - o.sill - 0.1),
+                             math.degrees(math.atan2(u[1], u[0])))
+                parts.append(Part(v, tri, "window", f"pane-{w}-{k}", glass=True))
         xs = [p[0] for p in room.outline]
         ys = [p[1] for p in room.outline]
         c = ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2, height + 0.05)
@@ -374,13 +397,21 @@ def _opening_part(o, a: np.ndarray, u: np.ndarray, out: np.ndarray, t: float,
             mid = a + u * o.at + out * t / 2.0
             v, tri = box((mid[0], mid[1], o.height / 2.0), (o.width - 0.01, leaf, o.height - 0.01),
                          yaw)
-        else:
+        elif o.angle is None:
             side = -1.0 if o.swing == "into" else 1.0
             hinge = a + u * (s0 + leaf / 2.0) + out * (t if side > 0 else 0.0)
             mid = hinge + out * side * (o.width / 2.0 + 0.01)
             v, tri = box((mid[0], mid[1], o.height / 2.0), (leaf, o.width - 0.02, o.height - 0.01),
                          yaw)
-        return Part(v, tri, "door", instance)
+        else:   # a leaf at any angle about its hinge at the opening's start
+            side = -1.0 if o.swing == "into" else 1.0
+            th = math.radians(o.angle)
+            d = math.cos(th) * u + math.sin(th) * side * out
+            hinge = a + u * (s0 + 0.01) + out * (t if side > 0 else 0.0)
+            mid = hinge + d * (o.width - 0.02) / 2.0 + side * out * leaf / 2.0
+            v, tri = box((mid[0], mid[1], o.height / 2.0), (o.width - 0.02, leaf, o.height - 0.01),
+                         math.degrees(math.atan2(d[1], d[0])))
+        return Part(v, tri, "door", instance, glass=o.glass)
     # a window: glass returns nothing; its frame does
     bar, depth = 0.05, 0.06
     mid_s = (s0 + s1) / 2.0

@@ -31,6 +31,13 @@ OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
     "lamp": (0.4, 0.4, 1.6),
     "person": (0.45, 0.28, 1.72),
     "pole": (0.1, 0.1, 3.0),
+    # additions for generated rooms: furniture and clutter as people have it
+    "bed": (2.0, 1.4, 0.55),
+    "wardrobe": (1.2, 0.6, 2.0),
+    "nightstand": (0.45, 0.4, 0.55),
+    "bag": (0.4, 0.25, 0.35),
+    "shoes": (0.3, 0.25, 0.1),
+    "sign": (0.8, 0.05, 0.4),
     "bench": (1.5, 0.4, 0.45),
     "box": (0.4, 0.3, 0.3),
 }
@@ -69,6 +76,8 @@ class Opening:
     height: float = 2.05
     state: str = "closed"
     swing: str = "into"
+    angle: float | None = None     # an open door's leaf, degrees from closed (None: 90)
+    glass: bool = False            # a glass door leaf: most beams pass it
     sill: float = 0.9
     top: float = 2.1
 
@@ -99,6 +108,7 @@ class SceneObject:
 
     cls: str
     position: tuple[float, float]
+    elevation: float = 0.0         # its underside above the floor (a wall shelf, a sign)
     size: tuple[float, float, float]
     yaw: float = 0.0
 
@@ -145,7 +155,7 @@ class _Reader:
     def _key(self, key: str) -> str:
         return f"{self.where}.{key}" if self.where else key
 
-    def fail(self, message: str, key: str | None = None) -> None:
+    def fail(self, message: str, key: str | None = None) -> NoReturn:
         where = self._key(key) if key else (self.where or "(top)")
         raise SceneError(f"{self.path}: {where}: {message}")
 
@@ -157,7 +167,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a number", key)
-            return float(default)  # type: ignore[arg-type]
+            return float(default)
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             self.fail(f"{_show(v)} is not a number; expected a number", key)
@@ -172,7 +182,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a whole number", key)
-            return int(default)  # type: ignore[arg-type]
+            return int(default)
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
             self.fail(f"{_show(v)}: expected a whole number from {lo} to {hi}", key)
@@ -195,6 +205,15 @@ class _Reader:
         v = self.data.get(key, default)
         if not isinstance(v, bool):
             self.fail(f"{_show(v)}: expected true or false", key)
+    @overload
+    def vector(self, key: str, n: Literal[2], default: tuple[float, float] | None = None,
+               positive: bool = False) -> tuple[float, float]: ...
+
+    @overload
+    def vector(self, key: str, n: Literal[3],
+               default: tuple[float, float, float] | None = None,
+               positive: bool = False) -> tuple[float, float, float]: ...
+
         return v
 
     def vector(self, key: str, n: int, default: tuple[float, ...] | None = None,

@@ -41,6 +41,14 @@ def pose_matrix(pose: ScannerPose) -> tuple[np.ndarray, np.ndarray]:
     return rz @ ry @ rx, np.array([pose.position[0], pose.position[1], pose.height])
 
 
+def _raycaster(parts: list[Part]) -> o3d.t.geometry.RaycastingScene:
+    scene = o3d.t.geometry.RaycastingScene()
+    for part in parts:
+        scene.add_triangles(o3d.core.Tensor(part.vertices.astype(np.float32)),
+                            o3d.core.Tensor(part.triangles.astype(np.uint32)))
+    return scene
+
+
 class Simulator:
     """Casts the spinning scanner's beams at one scene.
 
@@ -54,12 +62,13 @@ class Simulator:
         self.scene = scene
         self.geom = geom
         self.pose = pose or scene.scanner
-        self.parts: list[Part] = scene_parts(scene)
-        self._raycaster = o3d.t.geometry.RaycastingScene()
-        for part in self.parts:
-            self._raycaster.add_triangles(
-                o3d.core.Tensor(part.vertices.astype(np.float32)),
-                o3d.core.Tensor(part.triangles.astype(np.uint32)))
+        parts = scene_parts(scene)
+        # opaque parts first, in the scene's order (their geometry ids), then the glass
+        self.parts: list[Part] = [p for p in parts if not p.glass] + [p for p in parts if p.glass]
+        self.n_opaque = sum(1 for p in parts if not p.glass)
+        self._raycaster = _raycaster(self.parts[:self.n_opaque])
+        self._glass = _raycaster(self.parts[self.n_opaque:]) if self.n_opaque < len(parts) \
+            else None
         self.labels = np.array([p.label for p in self.parts] + [NO_HIT])
         self.instances = np.array([p.instance for p in self.parts] + [NO_HIT])
 
@@ -97,7 +106,7 @@ class Simulator:
         hit = self._raycaster.cast_rays(o3d.core.Tensor(rays.reshape(-1, 6)))
         t = hit["t_hit"].numpy().astype(np.float64).reshape(shape)
         ids = hit["geometry_ids"].numpy().astype(np.int64).reshape(shape)
-        ids[ids >= len(self.parts)] = len(self.parts)
+        ids[ids >= self.n_opaque] = len(self.parts)
         if self.scene.room is None:
             # outdoors the ground is a disc of radius ``ground`` around the scanner's place
             with np.errstate(invalid="ignore"):

@@ -70,6 +70,14 @@ BAD = [
      "objects[0].size"),
     ("objects:\n  - {class: chair}\n", "objects[0].position"),
     ("objects: 5\n", "objects"),
+    ("objects:\n  - {class: sign, position: [1, 1], elevation: -1}\n", "objects[0].elevation"),
+    ("room: {outline: [[0,0],[4,0],[4,4],[0,4]], height: 2.5}\nopenings:\n"
+     "  - {type: door, wall: 0, at: 2, width: 0.9, angle: 30}\n", "needs an open door"),
+    ("room: {outline: [[0,0],[4,0],[4,4],[0,4]], height: 2.5}\nopenings:\n"
+     "  - {type: door, wall: 0, at: 2, width: 0.9, state: open, angle: 200}\n",
+     "openings[0].angle"),
+    ("room: {outline: [[0,0],[4,0],[4,4],[0,4]], height: 2.5}\nopenings:\n"
+     "  - {type: window, wall: 0, at: 2, width: 0.9, glass: true}\n", "only a door"),
 ]
 
 
