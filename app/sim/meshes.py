@@ -372,13 +372,13 @@ def room_parts(scene: Scene) -> list[Part]:
         parts.append(Part(*_merge(pieces), "wall", f"wall-{w}"))
         for k, o in enumerate(ops):
             parts.append(_opening_part(o, a, u, out, t, f"{o.type}-{w}-{k}"))
-    if room.ceiling:
             if o.type == "window":
                 mid = a + u * o.at + out * t / 2.0
                 v, tri = box((mid[0], mid[1], (o.sill + o.top) / 2.0),
                              (o.width - 0.1, 0.01, o.top - o.sill - 0.1),
                              math.degrees(math.atan2(u[1], u[0])))
                 parts.append(Part(v, tri, "window", f"pane-{w}-{k}", glass=True))
+    if room.ceiling:
         xs = [p[0] for p in room.outline]
         ys = [p[1] for p in room.outline]
         c = ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2, height + 0.05)

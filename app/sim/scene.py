@@ -31,6 +31,8 @@ OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
     "lamp": (0.4, 0.4, 1.6),
     "person": (0.45, 0.28, 1.72),
     "pole": (0.1, 0.1, 3.0),
+    "bench": (1.5, 0.4, 0.45),
+    "box": (0.4, 0.3, 0.3),
     # additions for generated rooms: furniture and clutter as people have it
     "bed": (2.0, 1.4, 0.55),
     "wardrobe": (1.2, 0.6, 2.0),
@@ -38,8 +40,6 @@ OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
     "bag": (0.4, 0.25, 0.35),
     "shoes": (0.3, 0.25, 0.1),
     "sign": (0.8, 0.05, 0.4),
-    "bench": (1.5, 0.4, 0.45),
-    "box": (0.4, 0.3, 0.3),
 }
 
 FLOOR_TYPES = ("stairs_down", "stairs_up", "step", "ramp", "drop_off", "cable")
@@ -76,10 +76,10 @@ class Opening:
     height: float = 2.05
     state: str = "closed"
     swing: str = "into"
-    angle: float | None = None     # an open door's leaf, degrees from closed (None: 90)
-    glass: bool = False            # a glass door leaf: most beams pass it
     sill: float = 0.9
     top: float = 2.1
+    angle: float | None = None     # an open door's leaf, degrees from closed (None: 90)
+    glass: bool = False            # a glass door leaf: most beams pass it
 
 
 @dataclass(frozen=True)
@@ -108,9 +108,9 @@ class SceneObject:
 
     cls: str
     position: tuple[float, float]
-    elevation: float = 0.0         # its underside above the floor (a wall shelf, a sign)
     size: tuple[float, float, float]
     yaw: float = 0.0
+    elevation: float = 0.0         # its underside above the floor (a wall shelf, a sign)
 
 
 @dataclass(frozen=True)
@@ -155,7 +155,7 @@ class _Reader:
     def _key(self, key: str) -> str:
         return f"{self.where}.{key}" if self.where else key
 
-    def fail(self, message: str, key: str | None = None) -> NoReturn:
+    def fail(self, message: str, key: str | None = None) -> None:
         where = self._key(key) if key else (self.where or "(top)")
         raise SceneError(f"{self.path}: {where}: {message}")
 
@@ -167,7 +167,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a number", key)
-            return float(default)
+            return float(default)  # type: ignore[arg-type]
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             self.fail(f"{_show(v)} is not a number; expected a number", key)
@@ -182,7 +182,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a whole number", key)
-            return int(default)
+            return int(default)  # type: ignore[arg-type]
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
             self.fail(f"{_show(v)}: expected a whole number from {lo} to {hi}", key)
@@ -205,15 +205,6 @@ class _Reader:
         v = self.data.get(key, default)
         if not isinstance(v, bool):
             self.fail(f"{_show(v)}: expected true or false", key)
-    @overload
-    def vector(self, key: str, n: Literal[2], default: tuple[float, float] | None = None,
-               positive: bool = False) -> tuple[float, float]: ...
-
-    @overload
-    def vector(self, key: str, n: Literal[3],
-               default: tuple[float, float, float] | None = None,
-               positive: bool = False) -> tuple[float, float, float]: ...
-
         return v
 
     def vector(self, key: str, n: int, default: tuple[float, ...] | None = None,
@@ -306,7 +297,7 @@ def _room(path: str, data: Any) -> Room:
 
 def _opening(path: str, where: str, data: Any, room: Room | None) -> Opening:
     r = _Reader(path, data, where, {"type", "wall", "at", "width", "height", "state", "swing",
-                                    "sill", "top"})
+                                    "sill", "top", "angle", "glass"})
     kind = r.text("type", choices=("door", "window"))
     if room is None:
         r.fail("an opening needs a room; expected a room: section")
@@ -325,9 +316,16 @@ def _opening(path: str, where: str, data: Any, room: Room | None) -> Opening:
         if height > room_h:
             r.fail(f"{height} is higher than the room ({room_h}); expected at most {room_h}",
                    "height")
-        return Opening(type=kind, wall=wall, at=at, width=width, height=height,
-                       state=r.text("state", "closed", ("open", "closed")),
-                       swing=r.text("swing", "into", ("into", "out")))
+        state = r.text("state", "closed", ("open", "closed"))
+        angle = r.number("angle", lo=1.0, hi=180.0) if r.has("angle") else None
+        if angle is not None and state != "open":
+            r.fail("an angle needs an open door; expected state: open", "angle")
+        return Opening(type=kind, wall=wall, at=at, width=width, height=height, state=state,
+                       swing=r.text("swing", "into", ("into", "out")), angle=angle,
+                       glass=r.boolean("glass", False))
+    if r.has("angle") or r.has("glass"):
+        r.fail("only a door has an angle or glass; expected a door", "angle" if r.has("angle")
+               else "glass")
     sill = r.number("sill", 0.9, lo=0.0, hi=room_h)
     top = r.number("top", min(2.1, room_h - 0.05), lo=0.0, hi=room_h)
     if top <= sill:
@@ -387,13 +385,15 @@ def _feature(path: str, where: str, data: Any) -> FloorFeature:
 
 
 def _object(path: str, where: str, data: Any) -> SceneObject:
-    r = _Reader(path, data, where, {"class", "position", "size", "yaw", "height"})
+    r = _Reader(path, data, where, {"class", "position", "size", "yaw", "height",
+                                    "elevation"})
     cls = r.text("class", choices=tuple(OBJECT_SIZES))
     size = r.vector("size", 3, OBJECT_SIZES[cls], positive=True)
     if r.has("height"):
         size = (size[0], size[1], r.number("height", positive=True))
     return SceneObject(cls=cls, position=r.vector("position", 2),  # type: ignore[arg-type]
-                       size=size, yaw=r.number("yaw", 0.0))  # type: ignore[arg-type]
+                       size=size, yaw=r.number("yaw", 0.0),  # type: ignore[arg-type]
+                       elevation=r.number("elevation", 0.0, lo=0.0, hi=10.0))
 
 
 def _extra(path: str, where: str, data: Any) -> ExtraBox:
