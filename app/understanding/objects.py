@@ -173,7 +173,7 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     # structure: the floor, the ceiling and the planes that became walls (a cupboard's front
     # is a vertical plane too, but no wall)
     roles = np.array(a.roles + ["none"], dtype=object)
-    wall_planes = {w.plane for w in a.walls}
+    wall_planes = {k for w in a.walls for k in (w.planes or (w.plane,))}
     for k, r in enumerate(a.roles):
         if r == "wall" and k not in wall_planes:
             roles[k] = "other"
@@ -206,8 +206,8 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     if len(obj) >= MIN_POINTS:
         lo = obj[:, :2].min(axis=0)
         ij = np.floor((obj[:, :2] - lo) / CELL_M).astype(np.int64)
-        shape = tuple(ij.max(axis=0) + 1)
-        occ = np.zeros(shape, dtype=bool)
+        dims = tuple(ij.max(axis=0) + 1)
+        occ = np.zeros(dims, dtype=bool)
         occ[ij[:, 0], ij[:, 1]] = True
         labels, count = components(occ, diagonal=True)
         labels = _merge_clusters(labels, count, ij, obj[:, 2])

@@ -55,3 +55,28 @@ def test_dominant_plane_with_largest_plane_up(config, name):
     assert model["planes"], "no plane found"
     assert model["floor"] is not None
     assert model["timings_ms"]["total"] > 0
+
+
+def test_room_scan_walls_once_and_its_doorway(config):
+    """The real room scan: each wall once (no two parallel walls within a wall's thickness),
+    the 0.6 m opening in the x = -2.6 wall found open, at most one other door, no urgent
+    hazard."""
+    pts = read_cloud(real("room_scan1.pcd"))
+    model = understand(pts, config.analysis, source={"kind": "file", "name": "room_scan1"}).model
+    walls = model["walls"]
+    for i, a in enumerate(walls):
+        da = np.subtract(a["end"], a["start"]) / a["length"]
+        for b in walls[i + 1:]:
+            db = np.subtract(b["end"], b["start"]) / b["length"]
+            if abs(float(da @ db)) < np.cos(np.radians(10)):
+                continue                            # not parallel
+            normal = np.array([-da[1], da[0]])
+            apart = abs(float(normal @ (np.subtract(b["start"], a["start"]))))
+            assert apart > 0.3, f"{a['id']} and {b['id']} are one wall, {apart:.2f} m apart"
+    # the sensor stands at the cloud's origin: x = -2.6 there is about x = -2.6 here too
+    doorway = [d for d in model["doors"] if abs(d["center"][0] + 2.6) < 0.2
+               and -0.5 < d["center"][1] < 0.1]
+    assert len(doorway) == 1, model["doors"]
+    assert abs(doorway[0]["width"] - 0.6) <= 0.1 and doorway[0]["state"] == "open"
+    assert len(model["doors"]) <= 2, model["doors"]
+    assert not [h for h in model["hazards"] if h["severity"] == "urgent"], model["hazards"]
