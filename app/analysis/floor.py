@@ -149,8 +149,6 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         normal, offset = fit_plane(pts[near] if near.sum() >= 50 else pts)
         if normal @ up < 0:
             normal, offset = -normal, -offset
-        if kind == "floor" and ceiling is None:
-            kind = "ground"
         floor = Floor(normal=normal, offset=offset, kind=kind, plane=chosen,
                       points=len(p.inliers))
     return roles, floor, ceiling
@@ -171,6 +169,50 @@ def forward_error(forward: np.ndarray, up: np.ndarray) -> str | None:
                 f"floor; expected a direction at least {FORWARD_MIN_DEG:.0f} degrees from "
                 "gravity")
     return None
+
+
+OVERHEAD_DEG = 45.0       # returns this far above level are overhead
+OVERHEAD_SHARE = 0.01     # ... and this share of them (at least OVERHEAD_MIN) is a roof
+OVERHEAD_MIN = 100
+FAR_GROUND_M = 8.0        # ground seen beyond this ...
+FAR_GROUND_SHARE = 0.5    # ... in this share of the directions around is open ground
+FULL_VIEW_DEG = 75.0      # a sensor whose lowest rays look this far down sees all round
+
+
+def setting(points: np.ndarray, floor: Floor, ceiling: bool) -> str:
+    """Indoors, outdoors or unknown, from evidence.
+
+    Indoors: a ceiling plane, or returns overhead (a roof RANSAC did not fit as one plane).
+    Outdoors: no ceiling and nothing overhead, and either open ground (the floor's level seen
+    beyond FAR_GROUND_M in most directions around) or a sensor that sees all round (its lowest
+    rays look almost straight down, so its highest would have seen a roof). Otherwise unknown:
+    a narrow view (a depth camera) cannot tell, and nothing then claims outdoors.
+    """
+    if ceiling:
+        return "indoors"
+    if len(points) == 0:
+        return "unknown"
+    up = floor.normal
+    rng = np.linalg.norm(points, axis=1)
+    height = points @ up
+    el = np.degrees(np.arcsin(np.clip(height / np.maximum(rng, 1e-9), -1.0, 1.0)))
+    overhead = int((el > OVERHEAD_DEG).sum())
+    if overhead >= max(OVERHEAD_MIN, OVERHEAD_SHARE * len(points)):
+        return "indoors"
+    ground = np.abs(height + floor.offset) < 0.15
+    flat = points[ground] - np.outer(height[ground], up)
+    far = np.einsum("ij,ij->i", flat, flat) > FAR_GROUND_M**2
+    if far.any():
+        x = np.cross(up, [0.0, 0.0, 1.0] if abs(up[2]) < 0.9 else [1.0, 0.0, 0.0])
+        x /= np.linalg.norm(x)
+        y = np.cross(up, x)
+        az = np.degrees(np.arctan2(flat[far] @ y, flat[far] @ x)) % 360.0
+        sectors = np.unique((az // 10).astype(int))
+        if len(sectors) >= FAR_GROUND_SHARE * 36:
+            return "outdoors"
+    if overhead == 0 and lowest_ray_deg(points, up) >= FULL_VIEW_DEG:
+        return "outdoors"
+    return "unknown"
 
 
 def user_frame(floor: Floor, forward: np.ndarray | None = None) -> UserFrame:

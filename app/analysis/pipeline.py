@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from app.analysis.floor import assign_roles, forward_error, up_hint, user_frame
+from app.analysis.floor import assign_roles, forward_error, setting, up_hint, user_frame
 from app.analysis.grid import project
 from app.analysis.planes import Plane, detect_planes
 from app.analysis.result import Analysis, Detector
@@ -33,6 +33,13 @@ UP_SEARCH_DEG = 20.0      # how far off level the floor is looked for before "up
 
 def _r(v: float, nd: int = 4) -> float:
     return round(float(v), nd)
+
+
+def _timing_name(detector: Detector) -> str:
+    """The ``timings_ms`` key of a detector: its ``timing_name``, else its function's name
+    without ``detect_`` or ``finish_`` (``detect_openings``: ``openings``)."""
+    name = getattr(detector, "timing_name", None) or getattr(detector, "__name__", "detector")
+    return str(name).removeprefix("detect_").removeprefix("finish_")
 
 
 def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
@@ -104,6 +111,11 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     if first is not None:
         up = first.normal
     roles, floor, ceiling = assign_roles(down, planes, up, cfg)
+    where = "unknown"
+    if floor is not None:
+        where = setting(down, floor, ceiling is not None)
+        if floor.kind == "floor" and where == "outdoors":
+            floor = dataclasses.replace(floor, kind="ground")
     if forward is not None and floor is not None:
         _check_forward(forward, floor.normal)
     frame = user_frame(floor, forward) if floor is not None else None
@@ -132,12 +144,13 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         t = lap("walls", t)
         for detector in detectors:
             detector(analysis, cfg)
-            t = lap(getattr(detector, "timing_name", detector.__name__), t)
+            t = lap(_timing_name(detector), t)
 
     timings["total"] = round((time.perf_counter() - t_start) * 1000.0, 3)
     if load_ms is not None:
         timings["load"] = round(load_ms, 3)
     analysis.model = build_model(analysis, source, len(points), ceiling, fast)
+    analysis.model["setting"] = where
     analysis.model["stats"]["voxel_size_m"] = round(voxel, 4)
     return analysis
 

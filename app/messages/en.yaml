@@ -36,6 +36,10 @@ hazard:
   ramp_down: Ramp down
   low_obstacle: Low obstacle
   overhang: Overhang
+  # said in place of a hazard's type: drop_off with unknown_floor, a step that is a kerb
+  unknown_floor: Unknown floor
+  kerb_up: Kerb up
+  kerb_down: Kerb down
 # A low obstacle said as what it is (the model's object_class); others are "Low obstacle".
 low_obstacle:
   cable: Cable

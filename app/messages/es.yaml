@@ -28,6 +28,10 @@ hazard:
   ramp_down: Rampa abajo
   low_obstacle: Obstáculo bajo
   overhang: Obstáculo saliente
+  # said in place of a hazard's type: drop_off with unknown_floor, a step that is a kerb
+  unknown_floor: Suelo desconocido
+  kerb_up: Bordillo que sube
+  kerb_down: Bordillo que baja
 low_obstacle:
   cable: Cable
   chair: Silla baja

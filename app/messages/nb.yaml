@@ -28,6 +28,10 @@ hazard:
   ramp_down: Rampe ned
   low_obstacle: Lavt hinder
   overhang: Utstikkende hinder
+  # said in place of a hazard's type: drop_off with unknown_floor, a step that is a kerb
+  unknown_floor: Ukjent gulv
+  kerb_up: Fortauskant opp
+  kerb_down: Fortauskant ned
 low_obstacle:
   cable: Ledning
   chair: Lav stol

@@ -284,6 +284,10 @@ class Phraser:
         what = item.get("object_class")
         if kind == "low_obstacle" and what in LOW_OBSTACLE_CLASSES and what != "unknown":
             return self.message(f"low_obstacle.{what}")
+        if kind == "drop_off" and item.get("unknown_floor"):
+            return self.message("hazard.unknown_floor")     # no evidence of a drop
+        if kind in ("step_up", "step_down") and item.get("kerb"):
+            return self.message(f"hazard.kerb_{kind[5:]}")
         return self.message(f"hazard.{kind}")
 
     def object(self, item: Mapping[str, Any], index: int | None = None,

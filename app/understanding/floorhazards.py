@@ -18,6 +18,7 @@ from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
+from app.vocabulary import is_ahead
 
 MIN_STEP_M = 0.045          # a level change smaller than this is no step
 RISE_RANGE = (0.08, 0.25)   # a stair riser
@@ -30,6 +31,10 @@ FLAT_SD_M = 0.03            # a cell whose returns spread less than this is a le
 CEILING_FREE_M = 1.8        # returns above this height do not hide a drop (the ceiling)
 DROP_RANGE_M = 4.0          # possible drops are looked for this close (scan rings are dense)
 EMPTY_RUN = 3               # cells of nothing after a floor edge that make a possible drop
+RUNUP_CELLS = 4             # floor cells before an edge that show the floor runs up to it
+RUNUP_RETURNS = 2           # ... each with at least this many floor returns
+RUNUP_SHARE = 0.5           # ... along at least this share of the edge
+BEYOND_CELLS = 20           # ... and no floor seen this many cells beyond the empty run
 
 
 @dataclass
@@ -308,7 +313,8 @@ def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[Floor
 
 def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
     """Which of all returns lie on a wall's plane."""
-    on = np.zeros(len(a.full_user_points), dtype=bool)
+    assert a.full_user_points is not None            # the pipeline sets it before detectors
+    on = np.zeros(len(a.full_user_points), dtype=np.bool_)
     sensor = a.context.get("full_sensor_points")
     if sensor is None:
         return on
@@ -365,7 +371,13 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorH
 
 def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat: np.ndarray,
                     inside: np.ndarray) -> list[FloorHazard]:
-    """Floor edges followed, away from the scanner, by EMPTY_RUN cells with no return at all."""
+    """Floor edges followed, away from the scanner, by EMPTY_RUN cells with no return at all.
+
+    Such an edge is a possible drop-off with evidence (``"edge"``, may be urgent) only when
+    the floor runs up to it (RUNUP_CELLS dense floor cells before it) and no floor is seen
+    beyond it; otherwise the floor's returns are merely sparse or missing there: unknown
+    floor (``"none"``, never urgent), given once, for the nearest such stretch ahead.
+    """
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
@@ -383,9 +395,25 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
         empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
     edge = walk & empty_all & ~grow(claimed, 2 * MERGE_CELLS)
+    # the floor running up to the edge: RUNUP_CELLS cells before it, toward the user, all
+    # floor with at least RUNUP_RETURNS returns each (sparse or patchy floor is no evidence)
+    runup = np.ones(spec.shape, dtype=bool)
+    for k in range(1, RUNUP_CELLS + 1):
+        r = np.clip(np.round(rows - uy * k).astype(int), 0, spec.shape[0] - 1)
+        c = np.clip(np.round(cols - ux * k).astype(int), 0, spec.shape[1] - 1)
+        runup &= (grid.cells[r, c] == WALKABLE) & (grid.floor[r, c] >= RUNUP_RETURNS)
+    # ... and no floor beyond it: floor seen again further along the beams means the gap is
+    # missing returns (a dark patch, grazing beams), not a drop
+    for k in range(EMPTY_RUN + 1, EMPTY_RUN + BEYOND_CELLS + 1):
+        r = np.round(rows + uy * k).astype(int)
+        c = np.round(cols + ux * k).astype(int)
+        ok = (r >= 0) & (r < spec.shape[0]) & (c >= 0) & (c < spec.shape[1])
+        runup &= ~(ok & (grid.cells[np.clip(r, 0, spec.shape[0] - 1),
+                                    np.clip(c, 0, spec.shape[1] - 1)] == WALKABLE))
     zbuf = zbuffer(a)
     labels, count = components(edge, diagonal=True)
     out = []
+    unknown: tuple[float, np.ndarray] | None = None
     ang = np.arctan2(gy, gx)
     for k in range(count):
         region = labels == k
@@ -406,8 +434,21 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         ground = np.stack([tx, ty, np.zeros_like(tx)], axis=1)
         if np.mean(zbuf.blocked(ground)) >= 0.5:     # a shadow: something stands in the way
             continue
-        # the depth is not known: height 0 with "possible" set, said as a possible drop
-        out.append(FloorHazard("drop_off", np.concatenate(band), 0.0, {"possible": True}))
+        # the depth is not known: height 0 with "possible" set, said as a possible drop when
+        # the floor runs up to the edge, else as unknown floor (never urgent: see severity)
+        cells = np.concatenate(band)
+        if np.mean(runup[region]) >= RUNUP_SHARE:
+            out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True,
+                                                           "evidence": "edge"}))
+            continue
+        # unknown floor is said only ahead, once: the nearest such stretch in front
+        near = float(dist[region].min())
+        bearing = float(np.degrees(ang[region][np.argmin(dist[region])]))
+        if is_ahead(bearing) and (unknown is None or near < unknown[0]):
+            unknown = (near, cells)
+    if unknown is not None:
+        out.append(FloorHazard("drop_off", unknown[1], 0.0,
+                               {"possible": True, "evidence": "none", "unknown_floor": True}))
     return out
 
 

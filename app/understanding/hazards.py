@@ -14,12 +14,18 @@ from app.understanding.floorhazards import FloorHazard, outline
 from app.vocabulary import DANGER, DROPS, SEVERITY_RANK, URGENT_WITHIN_M, WARNING_WITHIN_M, is_ahead
 
 
-def severity(kind: str, distance: float, bearing_deg: float) -> str:
+def severity(kind: str, distance: float, bearing_deg: float, evidence: bool = True) -> str:
     """urgent / warning / info from the type's danger and how near and ahead it is.
 
     A drop, stairs down or a step down within 2 metres ahead is urgent; any other hazard
     within 2 metres ahead, a drop within 2 metres elsewhere, or a dangerous one up to 4 metres
     ahead, a warning; the rest information.
+
+    The rule of evidence: an urgent drop needs evidence that it is there, the lower level
+    seen or an edge with the floor running up to it (``evidence``). Where the floor's returns
+    are only sparse or missing (range, a dark or shiny floor, grazing beams), nothing shows a
+    drop: that is unknown floor, at most a warning, because a false urgent warning teaches
+    the user to ignore the true ones.
     """
     score = DANGER[kind]
     ahead = is_ahead(bearing_deg)
@@ -31,7 +37,7 @@ def severity(kind: str, distance: float, bearing_deg: float) -> str:
     elif distance > WARNING_WITHIN_M or not ahead:
         score -= 1
     if score >= 4:
-        return "urgent"
+        return "urgent" if evidence else "warning"
     if score >= 2:
         return "warning"
     return "info"
@@ -44,7 +50,8 @@ def hazard_item(kind: str, poly: np.ndarray, height: float, extra: dict[str, Any
     item = {"type": kind, "position": [round(float(near[0]), 3), round(float(near[1]), 3)],
             "region": [[round(float(x), 3), round(float(y), 3)] for x, y in poly],
             "height": round(float(height), 3), **where,
-            "severity": severity(kind, where["distance"], where["bearing_deg"])}
+            "severity": severity(kind, where["distance"], where["bearing_deg"],
+                                 evidence=extra.get("evidence") != "none")}
     item.update(extra)
     return item
 

@@ -95,3 +95,19 @@ def test_a_lidar_high_up_finds_the_ground_beyond_its_blind_ring(config):
                        source={"kind": "file", "name": "ring"}).model
     assert model["floor"] is not None
     assert model["sensor_height"] == pytest.approx(1.75, abs=0.03)
+
+
+def test_indoors_outdoors_or_unknown_from_evidence(config):
+    open_street = understand(_velodyne(1.75, 24.8), config.analysis,
+                             source={"kind": "file", "name": "street"}).model
+    assert open_street["setting"] == "outdoors" and open_street["floor"]["kind"] == "ground"
+    # a narrow view of a floor close by (a depth camera's): it cannot tell, so not "ground"
+    pts = _velodyne(1.2, 24.8)
+    az = np.degrees(np.arctan2(pts[:, 1], pts[:, 0]))
+    narrow = pts[(np.abs(az) < 30.0) & (np.hypot(pts[:, 0], pts[:, 1]) < 5.0)]
+    model = understand(narrow, config.analysis, source={"kind": "file", "name": "cam"}).model
+    assert model["floor"] is not None
+    assert model["setting"] == "unknown" and model["floor"]["kind"] == "floor"
+    assert analysis(scene_path("seminar_room")).model["setting"] == "indoors"
+    kerb = analysis(scene_path("outdoor_kerb")).model
+    assert kerb["setting"] == "outdoors" and kerb["floor"]["kind"] == "ground"
