@@ -24,16 +24,19 @@ from app.commands import (
     evaluate,
     generate,
     hardware,
+    scenes,
     simulate,
     trial,
     voices,
 )
+from app.commands import config as config_command
 from app.config import Config, load_config
 from app.errors import GuidedogError, InputError
 from app.signals import Terminated, terminations_raise
 
 # Modules that register subcommands, in the order ``--help`` lists them.
-COMMAND_MODULES = (browse, analyze, simulate, evaluate, generate, hardware, trial, bench, voices)
+COMMAND_MODULES = (browse, analyze, simulate, evaluate, generate, hardware, trial, bench, voices,
+                   scenes, config_command)
 
 log = logging.getLogger("guidedog")
 

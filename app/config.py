@@ -1,26 +1,35 @@
 """Typed, frozen configuration, loaded once and passed in.
 
 ``config/default.yaml`` is the one place where defaults live; every key in it is commented.
-``load_config`` merges, in this order, the default file, an optional ``--config FILE`` and the
-command-line overrides, then checks every value against the dataclasses below: an unknown key,
-a wrong type or a value out of range raises :class:`~app.errors.ConfigError` with one line that
-names the file, the key path, the value and what is allowed.
+``load_config`` merges, in this order, the default file (bundled in the package), the user's
+settings (``$XDG_CONFIG_HOME/guidedog/config.yaml``; a damaged one is named in one warning line
+and ignored), an optional ``--config FILE`` and the command-line overrides, then checks every
+value against the dataclasses below: an unknown key, a wrong type or a value out of range raises
+:class:`~app.errors.ConfigError` with one line that names the file, the key path, the value and
+what is allowed.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import logging
+import os
+import tempfile
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
+from app import resources
 from app.errors import ConfigError
 
+# The folder above the package: the checkout in an editable install. Only the tests use it
+# (to find the checkout's files); the program finds its files through app.resources.
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_CONFIG = ROOT / "config" / "default.yaml"
+DEFAULT_CONFIG = resources.bundled("config") / "default.yaml"
+log = logging.getLogger("guidedog")
 
 
 def _rng(lo: float | None = None, hi: float | None = None, *, open_lo: bool = False) -> Any:
@@ -112,6 +121,7 @@ class SpeechConfig:
     units: Literal["metres", "steps"]
     step_length_m: float = _rng(0.2, 1.5)
     merge_window_s: float = _rng(0, 60)
+    rate_wpm: int = _rng(0, 450)
     wav_dir: str = ""
     voices_dir: str = ""
 
@@ -331,13 +341,74 @@ def _origin_of(key: str, layers: list[tuple[str, Mapping[str, Any]]]) -> str:
     return layers[0][0]
 
 
+def _user_layer(default: Mapping[str, Any],
+                warn: Callable[[str], None]) -> list[tuple[str, Mapping[str, Any]]]:
+    """The user's settings as a layer, or none: a missing file is no layer; a damaged one (not
+    YAML, not a mapping, an unknown key, a bad value) is named in one warning line and
+    ignored, so a bad saved setting never stops the program."""
+    path = resources.user_config_file()
+    if not path.is_file():
+        return []
+    name = str(path)
+    try:
+        data = _read_yaml(path)
+        layers = [(str(DEFAULT_CONFIG), default), (name, data)]
+        _build(Config, _merge(dict(default), data), "", lambda key: _origin_of(key, layers))
+    except ConfigError as exc:
+        message = str(exc) if str(exc).startswith(name) else f"{name}: {exc}"
+        warn(f"{message}; your settings file is ignored")
+        return []
+    return [(name, data)]
+
+
+def config_layers(path: str | Path | None = None, overrides: Mapping[str, Any] | None = None,
+                  *, user: bool = True, warn: Callable[[str], None] | None = None,
+                  ) -> list[tuple[str, Mapping[str, Any]]]:
+    """The layers of the configuration, lowest first, each named by where it came from: the
+    bundled defaults, the user's settings, ``--config FILE``, the command line.
+
+    Args:
+        path: ``--config FILE``.
+        overrides: the command line's keys.
+        user: include the user's settings.
+        warn: says that the user's settings are damaged and ignored (default: a warning on
+            the ``guidedog`` logger, one line on stderr).
+
+    Raises:
+        ConfigError: the defaults or ``path`` cannot be read.
+    """
+    default = _read_yaml(DEFAULT_CONFIG)
+    layers: list[tuple[str, Mapping[str, Any]]] = [(str(DEFAULT_CONFIG), default)]
+    if user:
+        layers += _user_layer(default, warn or log.warning)
+    if path is not None:
+        layers.append((str(path), _read_yaml(Path(path))))
+    if overrides:
+        layers.append(("command line", overrides))
+    return layers
+
+
+def merged_layers(layers: list[tuple[str, Mapping[str, Any]]]) -> dict[str, Any]:
+    """The layers merged, each over the ones below it."""
+    merged: dict[str, Any] = {}
+    for _, layer in layers:
+        merged = _merge(merged, layer)
+    return merged
+
+
+def origin_of(key: str, layers: list[tuple[str, Mapping[str, Any]]]) -> str:
+    """Where the value of ``key`` (``speech.voice``) came from: the last layer that set it."""
+    return _origin_of(key, layers)
+
+
 def load_config(path: str | Path | None = None,
-                overrides: Mapping[str, Any] | None = None) -> Config:
-    """Load ``config/default.yaml``, merge ``path`` and ``overrides`` over it, and check it.
+                overrides: Mapping[str, Any] | None = None, *, user: bool = True) -> Config:
+    """Load the defaults, merge the user's settings, ``path`` and ``overrides``, and check it.
 
     Args:
         path: an optional YAML file given with ``--config``.
         overrides: nested mapping from command-line flags, e.g. ``{"speech": {"voice": "fast"}}``.
+        user: merge the user's settings file (``app.resources.user_config_file``).
 
     Returns:
         The frozen :class:`Config`.
@@ -345,16 +416,59 @@ def load_config(path: str | Path | None = None,
     Raises:
         ConfigError: with one line naming the file, the key path, the value and what is allowed.
     """
-    layers: list[tuple[str, Mapping[str, Any]]] = [(str(DEFAULT_CONFIG),
-                                                    _read_yaml(DEFAULT_CONFIG))]
-    if path is not None:
-        layers.append((str(path), _read_yaml(Path(path))))
-    if overrides:
-        layers.append(("command line", overrides))
-    merged: dict[str, Any] = {}
-    for _, layer in layers:
-        merged = _merge(merged, layer)
-    return _build(Config, merged, "", lambda key: _origin_of(key, layers))
+    return build_config(config_layers(path, overrides, user=user))
+
+
+def build_config(layers: list[tuple[str, Mapping[str, Any]]]) -> Config:
+    """The checked :class:`Config` of ``layers`` (:func:`config_layers`).
+
+    Raises:
+        ConfigError: a bad value, named with the layer it came from.
+    """
+    return _build(Config, merged_layers(layers), "", lambda key: _origin_of(key, layers))
+
+
+def save_user_setting(key: str, value: Any) -> Path:
+    """Set ``key`` (``speech.rate_wpm``) to ``value`` in the user's settings file and write it
+    at once (a temporary file renamed over the old one, so a crash leaves either).
+
+    The file's other settings are kept (its comments are not: it is written as plain YAML).
+    A damaged file is replaced by one that holds only this setting.
+
+    Returns:
+        The settings file.
+
+    Raises:
+        OSError: the file cannot be written.
+    """
+    import yaml
+
+    path = resources.user_config_file()
+    try:
+        data = _read_yaml(path) if path.is_file() else {}
+    except ConfigError:
+        data = {}
+    node = data
+    *sections, name = key.split(".")
+    for section in sections:
+        if not isinstance(node.get(section), dict):
+            node[section] = {}
+        node = node[section]
+    node[name] = value
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = ("# guidedog: your settings, merged over the defaults (see guidedog config).\n"
+            + yaml.safe_dump(data, sort_keys=True, allow_unicode=True))
+    fd, tmp = tempfile.mkstemp(prefix=".config-", suffix=".yaml", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as out:
+            out.write(text)
+            out.flush()
+            os.fsync(out.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
 
 
 def plain(value: Any) -> Any:

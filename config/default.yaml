@@ -3,9 +3,9 @@
 # out of range stops the program with one line naming the file and the key.
 
 sources:
-  # The scene file the console and `analyze` use when no source is given (relative to the
-  # project root, or absolute).
-  default_scene: scenes/seminar_room.yaml
+  # The scene the console and `analyze` use when no source is given: a NAME (a bundled
+  # scene, then one of yours in $XDG_DATA_HOME/guidedog/scenes; see guidedog scenes) or a path.
+  default_scene: seminar_room
   # Serial port of the Hokuyo UTM-30LX: a device path, a pseudo-terminal or a pyserial URL
   # (socket://host:port). Empty: no scanner configured, the default scene is used.
   laser_port: ""
@@ -177,9 +177,13 @@ speech:
   step_length_m: 0.7
   # The same message again within this many seconds is merged with the first.
   merge_window_s: 2.0
+  # Speech rate in words per minute, 80 to 450, over the voice profile's own; 0: the
+  # profile's. The console's + and - keys save it in your settings (guidedog config).
+  rate_wpm: 0
   # Folder for espeak-to-wav output (empty: a temporary folder).
   wav_dir: ""
-  # Folder of voice profiles (empty: voices/ in the project).
+  # Folder of voice profiles (empty: the bundled voices, then yours in
+  # $XDG_DATA_HOME/guidedog/voices). --voice takes a profile NAME only, never a path.
   voices_dir: ""
 
 console:
@@ -237,8 +241,9 @@ console:
     q: quit
 
 trial:
-  # Folder for session logs when none is given (relative to the working folder).
-  log_dir: logs
+  # Folder for session logs when none is given (empty: $XDG_STATE_HOME/guidedog/logs,
+  # by default ~/.local/state/guidedog/logs; a relative folder is taken from the working one).
+  log_dir: ""
   # fsync every log line as it is written (crash-safe logs).
   fsync: true
 

@@ -3,11 +3,33 @@
 from __future__ import annotations
 
 import functools
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
 
 from app.config import ROOT, Config, load_config
+
+XDG_VARIABLES = ("XDG_CONFIG_HOME", "XDG_DATA_HOME", "XDG_STATE_HOME")
+_XDG_HOME = pytest.StashKey[Path]()
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """The tests (and the commands they start) never read or write the user's own settings,
+    data or logs: the XDG folders point into an empty temporary folder for the whole run."""
+    home = Path(tempfile.mkdtemp(prefix="guidedog-tests-"))
+    config.stash[_XDG_HOME] = home
+    for variable in XDG_VARIABLES:
+        os.environ[variable] = str(home / variable.lower())
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    home = config.stash.get(_XDG_HOME, None)
+    if home is not None:
+        shutil.rmtree(home, ignore_errors=True)
+
 
 SCENES = sorted((ROOT / "scenes").glob("*.yaml"))
 REAL = ROOT.parent / "shared" / "data" / "real"

@@ -21,6 +21,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("app",),                                     # the version, in app/__init__.py
     ("app.errors", "app.signals"),
     ("app.yamlfile",),
+    ("app.resources",),                           # where the bundled and the user's files are
     ("app.config",),
     ("app.vocabulary",),                          # the words of the scene model
     ("app.scan", "app.cloud_io"),

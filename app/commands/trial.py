@@ -30,7 +30,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         epilog="examples: guidedog trial trials/find_open_door.yaml --participant P01; "
                "guidedog trial --summary logs/*.jsonl --csv study.csv; "
                "guidedog trial --replay logs/find_open_door-P01.jsonl")
-    p.add_argument("script", metavar="SCRIPT", nargs="?", help="the trial script (YAML)")
+    p.add_argument("script", metavar="SCRIPT", nargs="?",
+                   help="the trial script: a NAME (a bundled trial, then yours in "
+                        "$XDG_DATA_HOME/guidedog/trials) or a YAML file")
     p.add_argument("--log", metavar="FILE", default=None,
                    help="append the session's events to FILE (default: a new file in "
                         "trial.log_dir)")
@@ -78,10 +80,11 @@ def run(config: Config, args: argparse.Namespace) -> int:
 
 
 def _trial(config: Config, args: argparse.Namespace) -> int:
+    from app.resources import find
     from app.trial.runner import TrialRunner, default_log_path, trial_config
     from app.trial.script import load_script
 
-    script = load_script(args.script, config)
+    script = load_script(find("trials", args.script) or args.script, config)
     run_config = trial_config(config, script, speech=getattr(args, "speech", None),
                               voice=getattr(args, "voice", None),
                               seed=getattr(args, "seed", None))

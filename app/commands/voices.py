@@ -8,14 +8,15 @@ import sys
 from app.config import Config
 from app.phrasing import Phraser
 from app.speech.speaker import make_speaker
-from app.speech.voices import find_voice, load_voices, voices_dir
+from app.speech.voices import all_voices, find_voice
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     """Add the ``voices`` subcommand."""
     p = subparsers.add_parser(
         "voices", parents=[common], help="list the voice profiles and say a sample with each",
-        description="List the voice profiles in voices/ (or speech.voices_dir) and say a "
+        description="List the voice profiles (the bundled ones, then yours in "
+                    "$XDG_DATA_HOME/guidedog/voices, or those of speech.voices_dir) and say a "
                     "sample sentence with each; with --voice NAME, only that one.")
     p.set_defaults(func=run)
 
@@ -30,7 +31,7 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if getattr(args, "voice", None):
         profiles = [find_voice(speech, args.voice)]
     else:
-        profiles = list(load_voices(voices_dir(speech)).values())
+        profiles = list(all_voices(speech).values())
     phraser = Phraser.from_config(speech)
     with make_speaker(config, stream=sys.stdout) as speaker:
         for profile in profiles:

@@ -1,4 +1,9 @@
-"""Voice profiles: ``voices/*.yaml``, one profile a file, named after the file."""
+"""Voice profiles: ``voices/*.yaml``, one profile a file, named after the file.
+
+The profiles are the bundled ones (``voices/`` in the package), then the user's own in
+``$XDG_DATA_HOME/guidedog/voices`` (a bundled name wins), or only those of ``speech.voices_dir``
+when it is set. A profile is chosen by NAME, never by path.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,8 @@ from typing import Any
 
 import yaml
 
-from app.config import ROOT, SpeechConfig
+from app import resources
+from app.config import SpeechConfig
 from app.errors import ConfigError
 
 # key -> (type, min, max); voice and language are strings.
@@ -54,14 +60,17 @@ class VoiceProfile:
 
 
 def voices_dir(speech: SpeechConfig) -> Path:
-    """The folder of voice profiles: ``speech.voices_dir``, or ``voices/`` in the project.
+    """The first folder of voice profiles: ``speech.voices_dir`` (a relative one from the
+    working folder), else the bundled ``voices/``."""
+    return voice_folders(speech)[0]
 
-    A relative folder is taken relative to the project root.
-    """
-    if not speech.voices_dir:
-        return ROOT / "voices"
-    path = Path(speech.voices_dir)
-    return path if path.is_absolute() else ROOT / path
+
+def voice_folders(speech: SpeechConfig) -> list[Path]:
+    """Where profiles are looked up, in order: ``speech.voices_dir`` alone when it is set,
+    else the bundled folder, then the user's own."""
+    if speech.voices_dir:
+        return [Path(speech.voices_dir).expanduser()]
+    return list(resources.folders("voices"))
 
 
 def load_voice(path: Path) -> VoiceProfile:
@@ -124,17 +133,43 @@ def load_voices(folder: Path) -> dict[str, VoiceProfile]:
     return {f.stem: load_voice(f) for f in files}
 
 
-def find_voice(speech: SpeechConfig, name: str | None = None) -> VoiceProfile:
-    """The profile ``name`` (default ``speech.voice``) from the configured folder.
+def all_voices(speech: SpeechConfig) -> dict[str, VoiceProfile]:
+    """Every profile of :func:`voice_folders`, by name, sorted (a bundled name wins).
 
     Raises:
-        ConfigError: no such profile, or it is invalid.
+        ConfigError: there are none, or one of them is invalid.
+    """
+    files: dict[str, Path] = {}
+    for folder in voice_folders(speech):
+        for path in sorted(folder.glob("*.yaml")) if folder.is_dir() else ():
+            files.setdefault(path.stem, path)
+    if not files:
+        raise ConfigError(f"{voices_dir(speech)}: no voice profiles (*.yaml) found")
+    return {name: load_voice(files[name]) for name in sorted(files)}
+
+
+def find_voice(speech: SpeechConfig, name: str | None = None) -> VoiceProfile:
+    """The profile ``name`` (default ``speech.voice``) from :func:`voice_folders`, at the
+    user's speech rate ``speech.rate_wpm`` when that is set.
+
+    Raises:
+        ConfigError: not a NAME, no such profile, or it is invalid.
     """
     name = name or speech.voice
-    folder = voices_dir(speech)
-    path = folder / f"{name}.yaml"
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in folder.glob("*.yaml"))) or "none"
-        raise ConfigError(f"speech.voice = {name!r}: no such voice profile in {folder}; "
-                          f"expected one of {known}")
-    return load_voice(path)
+    folders = voice_folders(speech)
+    found = [folder / f"{name}.yaml" for folder in folders]
+    path = next((p for p in found if p.is_file()), None) \
+        if resources.is_name(name) else None
+    if path is None:
+        known = sorted({p.stem for folder in folders for p in folder.glob("*.yaml")})
+        raise ConfigError(f"speech.voice = {name!r}: no such voice profile in "
+                          + " or ".join(str(f) for f in folders)
+                          + "; expected one of " + (", ".join(known) or "none"))
+    profile = load_voice(path)
+    if speech.rate_wpm:
+        lo, hi = _NUMBERS["rate"]
+        if not lo <= speech.rate_wpm <= hi:
+            raise ConfigError(f"speech.rate_wpm = {speech.rate_wpm}: out of range; expected 0 "
+                              f"(the profile's rate) or {lo}..{hi}")
+        profile = dataclasses.replace(profile, rate=speech.rate_wpm)
+    return profile

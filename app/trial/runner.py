@@ -162,10 +162,14 @@ class TrialResult:
 
 
 def default_log_path(script: TrialScript, config: Config, participant: str | None) -> Path:
-    """``trial.log_dir``/SCRIPT-PARTICIPANT-YYYYMMDDTHHMMSS.jsonl."""
+    """``trial.log_dir``/SCRIPT-PARTICIPANT-YYYYMMDDTHHMMSS.jsonl; when ``trial.log_dir`` is
+    empty, in ``$XDG_STATE_HOME/guidedog/logs`` (:func:`app.resources.logs_dir`)."""
+    from app.resources import logs_dir
+
     stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%S")
     who = re.sub(r"[^A-Za-z0-9_.-]+", "_", participant or "anonymous")
-    return Path(config.trial.log_dir) / f"{script.path.stem}-{who}-{stamp}.jsonl"
+    folder = Path(config.trial.log_dir) if config.trial.log_dir else logs_dir()
+    return folder / f"{script.path.stem}-{who}-{stamp}.jsonl"
 
 
 def trial_config(config: Config, script: TrialScript, *, speech: str | None = None,

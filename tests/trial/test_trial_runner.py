@@ -136,14 +136,16 @@ def test_a_task_naming_an_item_the_scan_lacks_is_a_bad_script(tmp_path, capsys):
     assert "door-1" in out.err
 
 
-def test_the_log_goes_to_the_log_dir_by_default(tmp_path, capsys, monkeypatch):
+def test_the_log_goes_to_the_state_folder_by_default_and_is_said_once(tmp_path, capsys,
+                                                                      monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code = main(["trial", str(ROOT / "trials" / "find_open_door.yaml"), "--quiet",
-                 "--participant", "P 9"])
-    capsys.readouterr()
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    code = main(["trial", "find_open_door", "--quiet", "--participant", "P 9"])
+    out = capsys.readouterr().out
     assert code == 0
-    logs = list((tmp_path / "logs").glob("find_open_door-P_9-*.jsonl"))
+    logs = list((tmp_path / "state" / "guidedog" / "logs").glob("find_open_door-P_9-*.jsonl"))
     assert len(logs) == 1
+    assert out.count(str(logs[0])) == 1 and not (tmp_path / "logs").exists()
     (session,) = read_sessions(logs[0], lambda line: pytest.fail(line))
     assert session.end is not None and session.start.get("participant") == "P 9"
 
