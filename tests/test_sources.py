@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 
 import numpy as np
 import pytest
 
 from app import resources
+from app.cli import main
 from app.errors import InputError
 from app.sources import SOURCES, Scan, acquire, default_source, resolve_path, source_kind
 from tests.conftest import ROOT, scene_path
@@ -94,3 +96,23 @@ def test_the_emulator_source_sweeps_the_scene_through_the_real_drivers(config):
 def test_the_emulator_source_needs_a_scene(config):
     with pytest.raises(InputError, match="expected a scene after emulator:"):
         acquire("emulator:", config)
+
+
+def test_guidedog_scenes_lists_every_name_with_its_description(user_scenes, capsys):
+    shutil.copy(ROOT / "scenes" / "stairs_up.yaml", user_scenes / "my_hall.yaml")
+    (user_scenes / "broken.yaml").write_text("name: [\n")
+    assert main(["scenes"]) == 0
+    out, err = capsys.readouterr()
+    lines = out.splitlines()
+    bundled = sorted(p.stem for p in (ROOT / "scenes").glob("*.yaml"))
+    assert lines[0] == f"{len(bundled) + 1} scenes:"
+    assert [line.split(":")[0] for line in lines[1:]] == sorted([*bundled, "my_hall, yours"])
+    assert "office: cluttered office. An office 8 by 6 metres with two desks" in out
+    assert "my_hall, yours: stairs going up. A hall 7 by 5 metres." in out
+    (line,) = err.splitlines()
+    assert str(user_scenes / "broken.yaml") in line and line.endswith("; skipped")
+    assert main(["scenes", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert {r["name"]: r["where"] for r in rows}["my_hall"] == "yours"
+    assert {r["name"]: r["path"] for r in rows}["office"] == str(
+        resources.bundled("scenes") / "office.yaml")
