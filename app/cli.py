@@ -100,6 +100,16 @@ def overrides_from(args: argparse.Namespace) -> dict[str, Any]:
     return over
 
 
+#: The longest error line printed (a message quoting a huge value is cut).
+MAX_LINE = 400
+
+
+def one_line(text: str) -> str:
+    """A message on one line of at most :data:`MAX_LINE` characters."""
+    text = " ".join(text.split())
+    return text if len(text) <= MAX_LINE else text[:MAX_LINE - 3] + "..."
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -119,7 +129,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except GuidedogError as exc:
         if debug:
             traceback.print_exc()
-        print(f"guidedog: {exc}", file=sys.stderr)
+        print(f"guidedog: {one_line(str(exc))}", file=sys.stderr)
         return exc.exit_code
     except Terminated as exc:
         print(f"guidedog: stopped by {exc}", file=sys.stderr)
@@ -132,6 +142,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:
         if debug:
             traceback.print_exc()
-        print(f"guidedog: internal error: {type(exc).__name__}: {exc} "
+        print(f"guidedog: internal error: {type(exc).__name__}: {one_line(str(exc))} "
               "(run again with --debug for the traceback)", file=sys.stderr)
         return 1

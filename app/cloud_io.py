@@ -6,6 +6,7 @@ non-numeric or absurdly large file raises :class:`~app.errors.CloudError` with o
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -66,7 +67,35 @@ def read_cloud(path: str | Path) -> np.ndarray:
     return np.ascontiguousarray(pts, dtype=np.float64)
 
 
+def _check_npy(p: Path, size: int) -> None:
+    """The .npy header read and checked against the file's size before any mapping."""
+    try:
+        with open(p, "rb") as fh:
+            version = np.lib.format.read_magic(fh)
+            if version == (1, 0):
+                shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+            elif version in ((2, 0), (3, 0)):
+                shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+            else:
+                raise ValueError(f"version {version}")
+            offset = fh.tell()
+    except (ValueError, OSError, EOFError, SyntaxError) as exc:
+        raise CloudError(f"{p}: not a readable .npy array ({str(exc)[:80]}); expected an "
+                         "N x 3 float array") from None
+    if dtype.hasobject or dtype.kind not in "fiu" or len(shape) < 2 or shape[-1] < 3:
+        raise CloudError(f"{p}: array of shape {shape} and type {dtype}; expected an N x 3 "
+                         "numeric array")
+    _check_count(p, math.prod(shape[:-1]))
+    expected = offset + math.prod(shape) * dtype.itemsize
+    if size != expected:
+        raise CloudError(f"{p}: {size:,} bytes but its header ({' x '.join(map(str, shape))} "
+                         f"{dtype}) needs {expected:,}; "
+                         + ("truncated" if size < expected else "extra data after the array")
+                         + "; expected a complete .npy file")
+
+
 def _read_npy(p: Path) -> np.ndarray:
+    _check_npy(p, p.stat().st_size)
     try:
         arr = np.load(p, allow_pickle=False, mmap_mode="r")
     except (ValueError, OSError, EOFError) as exc:
@@ -126,37 +155,163 @@ def _check_count(p: Path, n: int) -> None:
         raise CloudError(f"{p}: {n:,} points is too many; expected at most {MAX_POINTS:,}")
 
 
-def _ply_vertices(p: Path) -> int | None:
-    with p.open("rb") as fh:
-        for _ in range(50):
-            line = fh.readline().decode("ascii", errors="replace").split()
-            if line[:2] == ["element", "vertex"] and len(line) == 3 and line[2].isdigit():
-                return int(line[2])
-            if line[:1] == ["end_header"]:
-                break
-    return None
+_PLY_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2,
+              "int16": 2, "uint16": 2, "int": 4, "uint": 4, "int32": 4, "uint32": 4,
+              "float": 4, "float32": 4, "double": 8, "float64": 8}
+_HEADER_BYTES = 64 * 1024       # a PLY or PCD header longer than this is not a header
+
+
+def _header_end(p: Path, head: bytes, marker: bytes) -> int:
+    """The offset of the data: just after the line that starts with ``marker``."""
+    at = 0
+    while True:
+        nl = head.find(b"\n", at)
+        if nl < 0:
+            raise CloudError(f"{p}: no complete header (no {marker.decode()} line in its first "
+                             f"{_HEADER_BYTES // 1024} KiB); expected a cloud file header")
+        if head[at:nl].strip().upper().startswith(marker.upper()):
+            return nl + 1
+        at = nl + 1
+
+
+def _data_lines(p: Path, offset: int, size: int) -> int:
+    """Lines of text after ``offset``, blank lines at the end not counted (read in chunks)."""
+    newlines, tail = 0, b""
+    with open(p, "rb") as fh:
+        fh.seek(offset)
+        while chunk := fh.read(16 * 1024 * 1024):
+            newlines += chunk.count(b"\n")
+            tail = (tail + chunk)[-65536:]
+    lines = newlines + (1 if tail and not tail.endswith(b"\n") else 0)
+    content = tail.rstrip()
+    after = tail[len(content):]        # the whitespace after the last value
+    if after:
+        # its first newline ends the last line of data; every other line in it is blank
+        lines -= after.count(b"\n") - (1 if content else 0) + \
+            (0 if tail.endswith(b"\n") else 1)
+    return lines
+
+
+#: Bytes after a binary cloud's data that are tolerated, as a fraction of the data (some
+#: writers pad the file; a real Kinect frame in the reference data carries 0.1 %).
+TRAILING_SLACK = 0.01
+
+
+def _refuse_count(p: Path, what: str, expected: int, found: int, unit: str,
+                  slack: int = 0) -> None:
+    if not expected <= found <= expected + slack:
+        state = "truncated" if found < expected else "longer than its header says"
+        raise CloudError(f"{p}: {state}: the header promises {what}, {expected:,} {unit}, "
+                         f"the file holds {found:,}; expected a complete cloud file")
+
+
+def _check_ply(p: Path, size: int) -> None:
+    """The PLY header's element counts checked against the file's size (binary) or its
+    number of data lines (ASCII), before any point is read."""
+    with open(p, "rb") as fh:
+        head = fh.read(_HEADER_BYTES)
+    if not head.startswith(b"ply"):
+        raise CloudError(f"{p}: no PLY header; expected a file starting with 'ply'")
+    offset = _header_end(p, head, b"end_header")
+    fmt = ""
+    elements: list[list] = []         # name, count, row bytes (None: has a list property)
+    for raw in head[:offset].decode("ascii", errors="replace").splitlines():
+        words = raw.split()
+        if words[:1] == ["format"] and len(words) >= 2:
+            fmt = words[1]
+        elif words[:1] == ["element"]:
+            if len(words) != 3 or not words[2].isdigit():
+                raise CloudError(f"{p}: PLY header line {raw[:40]!r}; expected element NAME "
+                                 "COUNT")
+            elements.append([words[1], int(words[2]), 0])
+        elif words[:1] == ["property"] and elements:
+            if words[1:2] == ["list"]:
+                elements[-1][2] = None
+            elif len(words) == 3 and words[1] in _PLY_SIZES:
+                if elements[-1][2] is not None:
+                    elements[-1][2] += _PLY_SIZES[words[1]]
+            else:
+                raise CloudError(f"{p}: PLY header line {raw[:40]!r}; expected property TYPE "
+                                 "NAME")
+    vertex = next((e for e in elements if e[0] == "vertex"), None)
+    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian") or vertex is None:
+        raise CloudError(f"{p}: a PLY header without a format or a vertex element; expected "
+                         "format ascii/binary_little_endian/binary_big_endian and element "
+                         "vertex N")
+    _check_count(p, vertex[1])
+    if fmt == "ascii":
+        _refuse_count(p, f"{vertex[1]:,} vertices", sum(e[1] for e in elements),
+                      _data_lines(p, offset, size), "lines")
+        return
+    need, exact = 0, True
+    for _, count, row in elements:
+        if row is None:           # a list property (faces): its size is not in the header
+            exact = False
+            break
+        need += count * row
+    found = size - offset
+    if found < need or (exact and found > need + int(need * TRAILING_SLACK)):
+        _refuse_count(p, f"{vertex[1]:,} vertices", need, found, "bytes of data",
+                      int(need * TRAILING_SLACK))
+
+
+def _check_pcd(p: Path, size: int, header: dict[str, str]) -> None:
+    """The PCD header's POINTS checked against WIDTH x HEIGHT and the data's size (binary,
+    binary_compressed) or line count (ascii)."""
+    fields = header.get("FIELDS", "").split()
+    if "DATA" not in header or not {"x", "y", "z"} <= set(fields):
+        raise CloudError(f"{p}: not a PCD point cloud with x y z fields; expected a PCD "
+                         "header (FIELDS x y z ..., DATA ascii/binary/binary_compressed)")
+    try:
+        n = int(header.get("POINTS", ""))
+        sizes = [int(v) for v in header.get("SIZE", "").split()]
+        counts = [int(v) for v in header.get("COUNT", "1 " * len(fields)).split()]
+        width, height = int(header.get("WIDTH", n)), int(header.get("HEIGHT", 1))
+    except ValueError:
+        raise CloudError(f"{p}: PCD header with a POINTS, SIZE, COUNT, WIDTH or HEIGHT that "
+                         "is not whole numbers; expected a valid PCD header") from None
+    if n < 0 or len(sizes) != len(fields) or len(counts) != len(fields) or \
+            width * height != n or any(v not in (1, 2, 4, 8) for v in sizes) or \
+            any(c < 1 for c in counts):
+        raise CloudError(f"{p}: PCD header whose FIELDS, SIZE, COUNT, WIDTH x HEIGHT and "
+                         "POINTS do not agree; expected a valid PCD header")
+    _check_count(p, n)
+    with open(p, "rb") as fh:
+        head = fh.read(_HEADER_BYTES)
+    offset = _header_end(p, head, b"DATA")
+    kind = header["DATA"].split()[0].lower() if header["DATA"].split() else ""
+    row = sum(s * c for s, c in zip(sizes, counts, strict=True))
+    if kind == "ascii":
+        _refuse_count(p, f"{n:,} points", n, _data_lines(p, offset, size), "lines")
+    elif kind == "binary":
+        _refuse_count(p, f"{n:,} points", n * row, size - offset, "bytes of data",
+                      int(n * row * TRAILING_SLACK))
+    elif kind == "binary_compressed":
+        with open(p, "rb") as fh:
+            fh.seek(offset)
+            sizes_raw = fh.read(8)
+        if len(sizes_raw) < 8:
+            raise CloudError(f"{p}: truncated: no compressed data after the header")
+        packed, unpacked = np.frombuffer(sizes_raw, dtype="<u4")
+        if int(unpacked) != n * row:
+            raise CloudError(f"{p}: its compressed data unpacks to {int(unpacked):,} bytes, "
+                             f"but {n:,} points need {n * row:,}; expected a valid PCD file")
+        if int(packed) + 8 > size - offset:
+            raise CloudError(f"{p}: truncated: {size - offset - 8:,} bytes of compressed "
+                             f"data, the file says {int(packed):,}")
+    else:
+        raise CloudError(f"{p}: DATA {header['DATA'][:20]!r}; expected ascii, binary or "
+                         "binary_compressed")
 
 
 def _read_open3d(p: Path) -> np.ndarray:
     import open3d as o3d
 
+    size = p.stat().st_size
     if p.suffix.lower() == ".ply":
-        n = _ply_vertices(p)
-        if n is not None:
-            _check_count(p, n)
-    if p.suffix.lower() == ".pcd":
-        header = _pcd_header(p)
-        n = _expected_points(header)
-        if n is not None:
-            _check_count(p, n)
-        fields = header.get("FIELDS", "").split()
-        if "DATA" not in header or not {"x", "y", "z"} <= set(fields):
-            raise CloudError(f"{p}: not a PCD point cloud with x y z fields; expected a PCD "
-                             "header (FIELDS x y z ..., DATA ascii/binary/binary_compressed)")
-    with open(p, "rb") as fh:
-        magic = fh.read(3)
-    if p.suffix.lower() == ".ply" and magic != b"ply":
-        raise CloudError(f"{p}: no PLY header; expected a file starting with 'ply'")
+        _check_ply(p, size)
+    else:
+        _check_pcd(p, size, _pcd_header(p))
     with o3d.utility.VerbosityContextManager(o3d.utility.VerbosityLevel.Error):
         try:
             cloud = o3d.t.io.read_point_cloud(str(p))
@@ -166,13 +321,6 @@ def _read_open3d(p: Path) -> np.ndarray:
         raise CloudError(f"{p}: no points could be read (truncated or damaged?); expected "
                          "x y z data")
     return cloud.point.positions.numpy().astype(np.float64)
-
-
-def _expected_points(header: dict[str, str]) -> int | None:
-    try:
-        return int(header.get("POINTS", ""))
-    except ValueError:
-        return None
 
 
 def check_writable(path: str | Path) -> None:

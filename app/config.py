@@ -224,8 +224,10 @@ def _type_name(tp: Any) -> str:
 
 def _coerce(value: Any, tp: Any, where: str) -> Any:
     """Check ``value`` against the annotation ``tp``; return it in the dataclass's type."""
+    from app.yamlfile import short
+
     origin = get_origin(tp)
-    bad = ConfigError(f"{where} = {value!r}: expected {_type_name(tp)}")
+    bad = ConfigError(f"{where} = {short(value)}: expected {_type_name(tp)}")
     if origin is Literal:
         if value not in get_args(tp):
             raise bad
@@ -251,10 +253,19 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise bad
+        if abs(value) > MAX_WHOLE:
+            raise ConfigError(f"{where} = {short(value)}: too large; expected "
+                              f"{_type_name(tp)} of at most {MAX_WHOLE:,}")
         return value
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise bad
+        if isinstance(value, int) and abs(value) > MAX_WHOLE:
+            raise ConfigError(f"{where} = {short(value)}: too large; expected a finite "
+                              f"number within {MAX_NUMBER:g}")
+        if not abs(value) <= MAX_NUMBER:          # NaN and infinities too
+            raise ConfigError(f"{where} = {short(value)}: expected a finite number within "
+                              f"{MAX_NUMBER:g} (not NaN or infinite)")
         return float(value)
     if tp is str:
         if not isinstance(value, str):
@@ -281,19 +292,29 @@ def build_section(cls: type, data: Any, path: str) -> Any:
     return _build(cls, data, path, lambda key: "configuration")
 
 
+#: The largest number any configuration key may hold, whatever its own range: a finite
+#: float within MAX_NUMBER, a whole number within MAX_WHOLE (1e300 and NaN mean nothing).
+MAX_NUMBER = 1.0e9
+MAX_WHOLE = 2**63 - 1
+
+
 def _check_range(value: Any, meta: Mapping[str, Any], where: str) -> None:
+    from app.yamlfile import short
+
     lo, hi, open_lo = meta.get("min"), meta.get("max"), meta.get("open_lo", False)
     if lo is None and hi is None:
         return
     values = value if isinstance(value, tuple) else (value,)
     for v in values:
-        too_low = lo is not None and (v <= lo if open_lo else v < lo)
-        too_high = hi is not None and v > hi
+        # written so that NaN (every comparison false) is out of range, not in it
+        too_low = lo is not None and not (v > lo if open_lo else v >= lo)
+        too_high = hi is not None and not v <= hi
         if too_low or too_high:
             low = "" if lo is None else (f"> {lo}" if open_lo else f">= {lo}")
             high = "" if hi is None else f"<= {hi}"
             allowed = " and ".join(s for s in (low, high) if s)
-            raise ConfigError(f"{where} = {value!r}: out of range; expected a value {allowed}")
+            raise ConfigError(f"{where} = {short(value)}: out of range; expected a value "
+                              f"{allowed}")
 
 
 def _build(cls: type, data: Any, path: str, origin_of: Any) -> Any:

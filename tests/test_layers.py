@@ -20,7 +20,7 @@ APP = ROOT / "app"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("app",),                                     # the version, in app/__init__.py
     ("app.errors", "app.signals"),
-    ("app.yamlfile",),
+    ("app.yamlfile", "app.outputs"),
     ("app.resources",),                           # where the bundled and the user's files are
     ("app.config",),
     ("app.vocabulary",),                          # the words of the scene model

@@ -10,6 +10,7 @@ import numpy as np
 
 from app.config import Config
 from app.errors import InputError
+from app.outputs import Outputs, input_files, write_text
 
 
 def add_source_argument(p: argparse.ArgumentParser) -> None:
@@ -88,18 +89,14 @@ def run(config: Config, args: argparse.Namespace) -> int:
         raise InputError(f"--map {args.map}: expected a .png file name")
     parse_vector(args.gravity, "--gravity")
     parse_vector(args.forward, "--forward")         # bad flags fail before the scan
+    outputs = Outputs({"--out": args.out, "--map": args.map},
+                      inputs=input_files(args, "source"))
     scan = acquire(args.source or default_source(config), config)
     gravity, forward = scan_frame(args, config, scan)
     result = understand(scan.points, config.analysis, source=scan.source, gravity=gravity,
                         forward=forward, fast=args.fast, load_ms=scan.load_ms)
     model = result.model
     text = json.dumps(model, indent=None, separators=(",", ":"))
-    if args.out:
-        try:
-            with open(args.out, "w", encoding="utf-8") as fh:
-                fh.write(text + "\n")
-        except OSError as exc:
-            raise InputError(f"--out {args.out}: cannot write it ({exc.strerror})") from None
     if args.json:
         sys.stdout.write(text + "\n")
     else:
@@ -107,10 +104,13 @@ def run(config: Config, args: argparse.Namespace) -> int:
 
         for line in summary_lines(model, Phraser.from_config(config.speech)):
             print(line)
-    if args.map:
-        if result.grid is None:
-            sys.stdout.flush()
-            raise InputError(f"--map {args.map}: no floor was found, so there is no map "
-                             "(the model was still printed)")
-        write_png(args.map, result.grid)
+    sys.stdout.flush()
+    with outputs.writing() as temp:     # both files or neither
+        if args.map:
+            if result.grid is None:
+                raise InputError(f"--map {args.map}: no floor was found, so there is no map "
+                                 "(the model was still printed; no file written)")
+            write_png(str(temp["--map"]), result.grid)
+        if args.out:
+            write_text("--out", temp["--out"], text + "\n")
     return 0

@@ -96,9 +96,12 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
 def run(config: Config, args: argparse.Namespace) -> int:
     from app.errors import InputError
 
-    if args.runs < 1 or any(n < 1000 or n > 20_000_000 for n in args.points):
-        raise InputError("bench: expected --runs of at least 1 and --points from 1000 to "
+    if not 1 <= args.runs <= 1000 or any(n < 1000 or n > 20_000_000 for n in args.points):
+        raise InputError("bench: expected --runs from 1 to 1000 and --points from 1000 to "
                          "20000000")
+    from app.outputs import Outputs, input_files, write_text
+
+    outputs = Outputs({"--out": args.out}, inputs=input_files(args, "scene"))
     results = []
     for n in args.points:
         runs = args.runs if n <= 2_000_000 else min(args.runs, 3)
@@ -139,11 +142,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     elif speech is not None:
         print("Speech: espeak-ng is not installed, so there are no speech figures")
     print(f"Process peak memory: {report['process_peak_rss_mb']} megabytes")
-    try:
-        with open(args.out, "w", encoding="utf-8") as fh:
-            json.dump(report, fh, indent=2)
-    except OSError as exc:
-        raise InputError(f"--out {args.out}: cannot write it ({exc.strerror})") from None
+    with outputs.writing() as temp:
+        write_text("--out", temp["--out"], json.dumps(report, indent=2))
     print(f"Figures written to {args.out}")
     return 0
 

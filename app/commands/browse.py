@@ -45,6 +45,10 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if getattr(args, "mode", None):
         config = dataclasses.replace(
             config, console=dataclasses.replace(config.console, mode=args.mode))
+    if args.log:      # checked before anything starts: never an input, never a new folder
+        from app.outputs import check_log_path, input_files
+
+        check_log_path("--log", args.log, input_files(args, "source"))
     source = args.source
     note = None
     if source is None:
@@ -84,4 +88,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     finally:
         if sink is not None:
             sink.close()
+    if sink is not None and sink.error:
+        from app.errors import GuidedogError
+
+        raise GuidedogError(sink.error)
     return 0

@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from app.cloud_io import FORMATS, check_writable, write_cloud
+from app.cloud_io import FORMATS, check_cloud_path, write_cloud
 from app.config import Config
 from app.errors import InputError
+from app.outputs import Outputs, input_files
 from app.sources import resolve_path
 
 
@@ -37,23 +37,19 @@ def run(config: Config, args: argparse.Namespace) -> int:
 
     if args.labels and Path(args.labels).suffix.lower() != ".npy":
         raise InputError(f"--labels {args.labels}: expected a .npy file name")
-    check_writable(args.out)
-    if args.labels:
-        check_writable(args.labels)
+    check_cloud_path(args.out)
+    outputs = Outputs({"--out": args.out, "--labels": args.labels},
+                      inputs=input_files(args, "scene"))
     sim = Simulator.from_scene_file(resolve_path(args.scene), config)
     cloud = sim.scan(seed=config.analysis.seed)
-    write_cloud(args.out, cloud.points)
-    if args.labels:
-        labels = Path(args.labels)
-        tmp = labels.with_name(f".{labels.name}.part.npy")
-        try:
-            np.save(tmp, cloud.labels.astype("U16"), allow_pickle=False)
-            os.replace(tmp, labels)
-        except OSError as exc:
-            Path(args.out).unlink(missing_ok=True)      # no half of a result is left
-            tmp.unlink(missing_ok=True)
-            raise InputError(f"--labels {args.labels}: cannot write it ({exc.strerror})") \
-                from None
+    with outputs.writing() as temp:     # the cloud and its labels, or neither
+        write_cloud(temp["--out"], cloud.points)
+        if args.labels:
+            try:
+                np.save(temp["--labels"], cloud.labels.astype("U16"), allow_pickle=False)
+            except OSError as exc:
+                raise InputError(f"--labels {args.labels}: cannot write it "
+                                 f"({exc.strerror})") from None
     if not config.quiet:
         print(f"Simulated {sim.scene.name}: {len(cloud):,} points written to {args.out}",
               file=sys.stderr)

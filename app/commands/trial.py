@@ -17,6 +17,7 @@ from pathlib import Path
 
 from app.config import Config
 from app.errors import GuidedogError, InputError
+from app.outputs import Outputs, check_log_path, input_files, write_text
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -73,7 +74,9 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if args.csv and not args.summary:
         raise InputError("trial: --csv goes with --summary LOG...")
     if args.summary:
-        return _summary(args.summary, args.csv)
+        if args.log:
+            raise InputError("trial: --log goes with SCRIPT, not with --summary")
+        return _summary(args.summary, args.csv, input_files(args, "summary"))
     if args.replay:
         return _replay(args.replay)
     return _trial(config, args)
@@ -84,6 +87,8 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
     from app.trial.runner import TrialRunner, default_log_path, trial_config
     from app.trial.script import load_script
 
+    if args.log:      # checked before the script: never the script, never a new folder
+        check_log_path("--log", args.log, input_files(args, "script"))
     script = load_script(find("trials", args.script) or args.script, config)
     run_config = trial_config(config, script, speech=getattr(args, "speech", None),
                               voice=getattr(args, "voice", None),
@@ -94,15 +99,18 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
     runner = TrialRunner(script, run_config, log_path, participant=participant, out=_out,
                          show_said=not run_config.quiet)
     result = runner.run()
+    if runner.log_error:
+        raise GuidedogError(runner.log_error)
     if not result.passed:
         raise GuidedogError(result.failure)
     return 0
 
 
-def _summary(logs: list[str], csv_path: str | None) -> int:
+def _summary(logs: list[str], csv_path: str | None, inputs: list[str]) -> int:
     from app.trial.logs import read_sessions
     from app.trial.summary import report, summarise, to_csv
 
+    outputs = Outputs({"--csv": csv_path}, inputs=inputs)
     sessions = [s for log in logs for s in read_sessions(log, _note)]
     rows = summarise(sessions)
     if not rows:
@@ -114,10 +122,8 @@ def _summary(logs: list[str], csv_path: str | None) -> int:
     for line in report(rows):
         _out(line)
     if csv_path:
-        try:
-            Path(csv_path).write_text(to_csv(rows), encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"{csv_path}: cannot write the CSV ({exc.strerror})") from None
+        with outputs.writing() as temp:
+            write_text("--csv", temp["--csv"], to_csv(rows))
     return 0
 
 

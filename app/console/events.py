@@ -100,6 +100,8 @@ class JsonlEventLog:
         self._clock = clock
         self._t0 = clock()
         self._lock = threading.Lock()
+        #: why the log stopped early (a full disk), or None
+        self.error: str | None = None
         torn = self.path.exists() and self.path.stat().st_size > 0 and _ends_torn(self.path)
         self._fh: IO[str] | None = self.path.open("a", encoding="utf-8")
         if torn:
@@ -126,14 +128,32 @@ class JsonlEventLog:
                            else f"{type}_{key}")
                 record[key] = value
             line = json.dumps(record, ensure_ascii=False, default=_plain)
-            self._fh.write(line + "\n")
-            self._fh.flush()
-            if self._fsync:
-                os.fsync(self._fh.fileno())
+            try:
+                self._fh.write(line + "\n")
+                self._fh.flush()
+                if self._fsync:
+                    os.fsync(self._fh.fileno())
+            except OSError as exc:
+                # a full disk: the log stops here (said once, by the command, at the end)
+                self.error = f"{self.path}: cannot write the log ({exc.strerror}); it ends " \
+                             f"before this {type} event"
+                self._drop()
+
+    def _drop(self) -> None:
+        fh, self._fh = self._fh, None
+        try:
+            if fh is not None:
+                fh.close()
+        except OSError:
+            pass
 
     def close(self) -> None:
         """Close the file; later events are dropped."""
         with self._lock:
             if self._fh is not None:
-                self._fh.close()
+                try:
+                    self._fh.close()
+                except OSError as exc:
+                    self.error = self.error or (f"{self.path}: cannot write the log "
+                                                f"({exc.strerror})")
                 self._fh = None

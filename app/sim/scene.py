@@ -14,10 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from app.errors import SceneError
-from app.yamlfile import read_yaml
+from app.yamlfile import parse_yaml, read_yaml, short
+
+#: No number in a scene means anything beyond this (metres, degrees, counts); a room's corners
+#: lie within MAX_OUTLINE_M of the origin (the laser's range is 30 metres).
+MAX_NUMBER = 1.0e4
+MAX_OUTLINE_M = 1000.0
 
 # Default sizes [length, width, height] of each object class, metres.
 OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
@@ -169,8 +172,11 @@ class _Reader:
                 self.fail("missing; expected a number", key)
             return float(default)  # type: ignore[arg-type]
         v = self.data[key]
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        if isinstance(v, bool) or not isinstance(v, int | float) or v != v:
             self.fail(f"{_show(v)} is not a number; expected a number", key)
+        if not abs(v) <= MAX_NUMBER:        # infinities and 1e300 too
+            self.fail(f"{_show(v)} is out of range; expected a finite number within "
+                      f"{MAX_NUMBER:g}", key)
         if positive and v <= 0:
             self.fail(f"{v} is not positive; expected a number > 0", key)
         if (lo is not None and v < lo) or (hi is not None and v > hi):
@@ -198,7 +204,7 @@ class _Reader:
         if not isinstance(v, str):
             self.fail(f"{_show(v)}: expected text", key)
         if choices and v not in choices:
-            self.fail(f"{v!r}: expected one of " + ", ".join(choices), key)
+            self.fail(f"{_show(v)}: expected one of " + ", ".join(choices), key)
         return v
 
     def boolean(self, key: str, default: bool) -> bool:
@@ -215,9 +221,10 @@ class _Reader:
             return default  # type: ignore[return-value]
         v = self.data[key]
         if not isinstance(v, list) or len(v) != n or not all(
-                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-                for x in v):
-            self.fail(f"{_show(v)}: expected a list of {n} numbers", key)
+                isinstance(x, int | float) and not isinstance(x, bool)
+                and abs(x) <= MAX_NUMBER for x in v):        # not NaN, infinite or 1e300
+            self.fail(f"{_show(v)}: expected a list of {n} finite numbers within "
+                      f"{MAX_NUMBER:g}", key)
         if positive and any(x <= 0 for x in v):
             self.fail(f"{v}: expected {n} numbers > 0", key)
         return tuple(float(x) for x in v)
@@ -232,8 +239,7 @@ class _Reader:
 
 
 def _show(v: Any) -> str:
-    s = repr(v)
-    return s if len(s) <= 40 else s[:37] + "..."
+    return short(v)
 
 
 def _region(r: _Reader, key: str = "region") -> tuple[float, float, float, float]:
@@ -271,8 +277,10 @@ def _room(path: str, data: Any) -> Room:
     pts: list[tuple[float, float]] = []
     for i, p in enumerate(raw):
         if not isinstance(p, list) or len(p) != 2 or not all(
-                isinstance(x, int | float) and not isinstance(x, bool) for x in p):
-            r.fail(f"{_show(p)}: expected a point [x, y]", f"outline[{i}]")
+                isinstance(x, int | float) and not isinstance(x, bool)
+                and abs(x) <= MAX_OUTLINE_M for x in p):     # not NaN, infinite or 1e300
+            r.fail(f"{_show(p)}: expected a point [x, y] in metres, each within "
+                   f"{MAX_OUTLINE_M:g}", f"outline[{i}]")
         pts.append((float(p[0]), float(p[1])))
     outline = tuple(pts)
     n = len(outline)
@@ -473,10 +481,7 @@ def load_scene(path: str | Path, reader: Callable[[Path], str] | None = None) ->
     if p.suffix.lower() not in (".yaml", ".yml"):
         raise SceneError(f"{p}: not a scene file; expected a scenes/*.yaml file")
     if reader is not None:
-        try:
-            data = yaml.safe_load(reader(p))
-        except yaml.YAMLError:
-            raise SceneError(f"{p}: not valid YAML; expected a scene mapping") from None
+        data = parse_yaml(reader(p), str(p), SceneError, expected="a scene mapping")
     else:
         data = read_yaml(p, SceneError, what="scene",
                          expected="a scene mapping (scenes/*.yaml)")

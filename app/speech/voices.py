@@ -12,11 +12,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from app import resources
 from app.config import SpeechConfig
 from app.errors import ConfigError
+from app.yamlfile import read_yaml, short
 
 # key -> (type, min, max); voice and language are strings.
 _NUMBERS: dict[str, tuple[int, int]] = {
@@ -85,14 +84,10 @@ def load_voice(path: Path) -> VoiceProfile:
     Raises:
         ConfigError: one line naming the file, the key, the value and what was expected.
     """
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the voice profile ({exc.strerror})") from None
-    except yaml.YAMLError:
-        raise ConfigError(f"{path}: not valid YAML; expected a mapping of voice keys") from None
+    data = read_yaml(path, ConfigError, what="voice profile",
+                     expected="a mapping of voice keys")
     if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of voice keys, found {data!r}")
+        raise ConfigError(f"{path}: expected a mapping of voice keys, found {short(data)}")
     fields = [f.name for f in dataclasses.fields(VoiceProfile) if f.name != "name"]
     values: dict[str, Any] = {}
     for key, value in data.items():
@@ -162,7 +157,7 @@ def find_voice(speech: SpeechConfig, name: str | None = None) -> VoiceProfile:
         if resources.is_name(name) else None
     if path is None:
         known = sorted({p.stem for folder in folders for p in folder.glob("*.yaml")})
-        raise ConfigError(f"speech.voice = {name!r}: no such voice profile in "
+        raise ConfigError(f"speech.voice = {short(name)}: no such voice profile in "
                           + " or ".join(str(f) for f in folders)
                           + "; expected one of " + (", ".join(known) or "none"))
     profile = load_voice(path)

@@ -14,8 +14,12 @@ from pathlib import Path
 from typing import Any
 
 from app.errors import InputError
+from app.yamlfile import read_regular_file
 
 Note = Callable[[str], None]
+
+MAX_LOG_BYTES = 256 * 1024**2   # a study's log is megabytes; more is not a session log
+MAX_NOTES = 5                   # lines skipped with a note each; the rest are counted
 
 
 @dataclass
@@ -84,36 +88,48 @@ def read_events(path: str | Path, note: Note) -> list[LogEvent]:
         InputError: the file does not exist or cannot be read.
     """
     p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such log file; expected a JSON Lines session log") \
-            from None
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read the log ({exc.strerror})") from None
+    raw = read_regular_file(p, InputError, where=str(p), what="log",
+                            expected="a JSON Lines session log", max_bytes=MAX_LOG_BYTES)
     lines = raw.split(b"\n")
     torn_last = bool(lines) and lines[-1] != b""
     if not torn_last:
         lines = lines[:-1]
     events: list[LogEvent] = []
+    skipped = 0
+    notes: list[str] = []         # said once the file is known to be a log
     for number, line in enumerate(lines, start=1):
         if not line.strip():
             continue
         last = number == len(lines)
+        if skipped >= MAX_NOTES and not events:
+            raise InputError(f"{p}: not a session log (its first {skipped} lines are not JSON "
+                             "events); expected a JSON Lines session log (trial-log.md)")
         try:
             data = json.loads(line.decode("utf-8"))
         except (UnicodeDecodeError, json.JSONDecodeError):
             data = None
         if not isinstance(data, dict) or "type" not in data:
+            skipped += 1
+            if skipped > MAX_NOTES:
+                continue
             if last and torn_last:
-                note(f"{p}: line {number} is incomplete (the session was cut off); skipped")
+                skipped -= 1      # a session killed mid-line: a log all the same
+                notes.append(f"{p}: line {number} is incomplete (the session was cut off); "
+                             "skipped")
             elif data is None:
-                note(f"{p}: line {number} is not a complete JSON event (a session was cut "
-                     "off there); skipped")
+                notes.append(f"{p}: line {number} is not a complete JSON event (a session was "
+                             "cut off there); skipped")
             else:
-                note(f"{p}: line {number} is not an event (no type); skipped")
+                notes.append(f"{p}: line {number} is not an event (no type); skipped")
             continue
         events.append(LogEvent(number, data))
+    if not events and skipped:
+        raise InputError(f"{p}: not a session log (no line is a JSON event); expected a "
+                         "JSON Lines session log (trial-log.md)")
+    if skipped > MAX_NOTES:
+        notes.append(f"{p}: {skipped - MAX_NOTES} more lines that are not events; skipped")
+    for line in notes:
+        note(line)
     return events
 
 

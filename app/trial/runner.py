@@ -227,6 +227,8 @@ class TrialRunner:
         self.script = script
         self.config = config
         self.log_path = Path(log_path)
+        #: why the log stopped early (a full disk) once run, or None
+        self.log_error: str | None = None
         self.participant = participant if participant is not None else script.participant
         self._out = out or (lambda line: print(line, flush=True))
         self._show_said = show_said
@@ -299,6 +301,9 @@ class TrialRunner:
             else:
                 failure = self._end_task(session, recorder, done=False)
                 reason = "script done" if not failure else "task not done"
+                if not failure and not self.script.scans_may_fail:
+                    failure = self._scans_failed(recorder)
+                    reason = "scans failed" if failure else reason
             return self._result(not failure, steps_run, failure, recorder, log)
         except KeyboardInterrupt:
             reason = "interrupted"
@@ -316,6 +321,21 @@ class TrialRunner:
             else:
                 recorder("session_end", reason=reason)
             log.close()
+            self.log_error = log.error
+
+    def _scans_failed(self, recorder: Recorder) -> str:
+        """The failure line when a scan of the session failed (a trial whose scans all failed
+        tested nothing), or ""."""
+        events = list(recorder.events)
+        started = sum(1 for e in events if e.type == "scan_start")
+        failed = started - sum(1 for e in events if e.type == "scan_done")
+        if failed <= 0:
+            return ""
+        errors = [str(e.fields.get("message", "")) for e in events if e.type == "error"]
+        why = f" (last error: {errors[-1][:120]})" if errors else ""
+        return (f"{self.script.path}: {failed} of {started} scans failed{why}; expected "
+                "every scan to succeed (scans_may_fail: true in the script if that is the "
+                "test)")
 
     def _result(self, passed: bool, steps_run: int, failure: str, recorder: Recorder,
                 log: JsonlEventLog) -> TrialResult:

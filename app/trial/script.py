@@ -19,6 +19,7 @@ Steps (one mapping each, with exactly one of these keys)::
 
 from __future__ import annotations
 
+import math
 import re
 import string
 from collections.abc import Mapping, Sequence
@@ -29,11 +30,13 @@ from typing import Any
 from app.config import Config
 from app.errors import InputError
 from app.sources import resolve_path, source_kind
-from app.yamlfile import read_yaml
+from app.yamlfile import read_yaml, short
 
 STEP_KINDS = ("key", "keys", "wait", "expect", "walk", "task", "pause")
 TOP_KEYS = ("name", "description", "participant", "scene", "cloud", "scanner", "source",
-            "voice", "speech", "seed", "steps")
+            "voice", "speech", "seed", "steps", "scans_may_fail")
+MAX_NUMBER = 1.0e6        # no number in a script means anything beyond this
+MAX_WAIT_S = 600.0        # a wait's timeout, like a pause, is at most ten minutes
 SPEECH_BACKENDS = ("text", "espeak", "espeak-to-wav", "record", "speechd", "none")
 NAMED_KEYS = ("enter", "escape", "tab", "backspace", "space", "up", "down", "left", "right",
               "home", "end", "pageup", "pagedown", "delete", "c-c", "c-d")
@@ -122,6 +125,7 @@ class TrialScript:
         seed: the analysis seed, or None (the configured one).
         steps: the steps in order.
         description: free text.
+        scans_may_fail: a failed scan is what the trial tests (otherwise it fails the trial).
     """
 
     path: Path
@@ -134,6 +138,7 @@ class TrialScript:
     seed: int | None
     steps: tuple[Step, ...] = field(default_factory=tuple)
     description: str = ""
+    scans_may_fail: bool = False
 
 
 def _num(value: float) -> str:
@@ -170,20 +175,27 @@ class _Checker:
         return ScriptError(f"trial script {self.path}: {where}: {what}")
 
     def number(self, where: str, name: str, value: Any, *, low: float | None = None,
-               positive: bool = False) -> float:
+               positive: bool = False, high: float = MAX_NUMBER) -> float:
+        """A finite number within ``low`` (or above 0) and ``high`` (in absolute value)."""
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(where, f"{name} is {value!r}; expected a number")
+            raise self.fail(where, f"{name} is {short(value)}; expected a number")
+        if isinstance(value, int) and abs(value) > MAX_NUMBER:
+            raise self.fail(where, f"{name} is {short(value)}; expected at most {high:g}")
+        if not math.isfinite(value):
+            raise self.fail(where, f"{name} is {value}; expected a finite number")
         if positive and value <= 0:
             raise self.fail(where, f"{name} is {value:g}; expected a number above 0")
         if low is not None and value < low:
             raise self.fail(where, f"{name} is {value:g}; expected at least {low:g}")
+        if abs(value) > high:
+            raise self.fail(where, f"{name} is {value:g}; expected at most {high:g}")
         return float(value)
 
     def mapping(self, where: str, kind: str, value: Any, allowed: Sequence[str],
                 required: Sequence[str] = ()) -> Mapping[str, Any]:
         if not isinstance(value, Mapping):
             raise self.fail(where, f"{kind} needs a mapping of {', '.join(allowed)}; found "
-                                   f"{value!r}")
+                                   f"{short(value)}")
         unknown = [k for k in value if k not in allowed]
         if unknown:
             raise self.fail(where, f"{kind} has an unknown setting {unknown[0]!r}; expected "
@@ -199,7 +211,7 @@ class _Checker:
         for item in items:
             if isinstance(item, bool) or not isinstance(item, str | int | float) or \
                     not str(item).strip():
-                raise self.fail(where, f"{name} is {item!r}; expected a phrase (text) or a "
+                raise self.fail(where, f"{name} is {short(item)}; expected a phrase (text) or a "
                                        "list of phrases")
             out.append(str(item))
         return out
@@ -208,12 +220,12 @@ class _Checker:
 def _key_names(check: _Checker, where: str, value: Any, config: Config, many: bool) -> list[str]:
     items = value if many else [value]
     if many and (not isinstance(value, list) or not value):
-        raise check.fail(where, f"keys is {value!r}; expected a list of key names, e.g. "
+        raise check.fail(where, f"keys is {short(value)}; expected a list of key names, e.g. "
                                 "[d, d]")
     names = []
     for item in items:
         if isinstance(item, bool) or item is None or isinstance(item, list | dict):
-            raise check.fail(where, f"{item!r} is not a key name (quote it in the YAML); "
+            raise check.fail(where, f"{short(item)} is not a key name (quote it in the YAML); "
                                     "expected a key such as s, h, H, enter, escape, up, c-c")
         name = str(item)
         if not is_key_name(name, config):
@@ -231,7 +243,7 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
           kind_of_source: str) -> Step:
     where = f"step {number} of {total}"
     if not isinstance(raw, Mapping) or len(raw) != 1:
-        raise check.fail(where, f"{raw!r} is not a step; expected one of "
+        raise check.fail(where, f"{short(raw)} is not a step; expected one of "
                                 + ", ".join(f"{k}:" for k in STEP_KINDS))
     kind, value = next(iter(raw.items()))
     if kind not in STEP_KINDS:
@@ -247,7 +259,7 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
             raise check.fail(where, f"wait for {event!r}: not an event; expected one of "
                                     + ", ".join(WAIT_EVENTS))
         timeout = check.number(where, "timeout", m.get("timeout", DEFAULT_WAIT_S),
-                               positive=True)
+                               positive=True, high=MAX_WAIT_S)
         text = check.texts(where, "text", m["text"])[0] if "text" in m else None
         args = {"event": event, "timeout": timeout, "text": text}
     elif kind == "expect":
@@ -256,7 +268,8 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
             raise check.fail(where, "expect is empty; expected said, not_said or collisions")
         collisions = m.get("collisions")
         if collisions is not None:
-            collisions = int(check.number(where, "collisions", collisions, low=0))
+            collisions = int(check.number(where, "collisions", collisions, low=0,
+                                          high=10_000))
         args = {"said": check.texts(where, "said", m["said"]) if "said" in m else [],
                 "not_said": check.texts(where, "not_said", m["not_said"])
                 if "not_said" in m else [],
@@ -264,7 +277,7 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
     elif kind == "walk":
         m = check.mapping(where, "walk", value, ("forward", "turn"))
         forward = check.number(where, "forward", m.get("forward", 0.0))
-        turn = check.number(where, "turn", m.get("turn", 0.0))
+        turn = check.number(where, "turn", m.get("turn", 0.0), high=3600.0)
         if not forward and not turn:
             raise check.fail(where, "walk goes nowhere; expected forward (metres) or turn "
                                     "(degrees)")
@@ -291,7 +304,7 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
             else:
                 near = check.texts(where, "near", d["near"])[0]
                 within = check.number(where, "within", d.get("within", DEFAULT_WITHIN_M),
-                                      positive=True)
+                                      positive=True, high=100.0)
                 if kind_of_source != "scene":
                     raise check.fail(where, "done_when near needs a simulated scene "
                                             "(scene: FILE)")
@@ -325,7 +338,7 @@ def _source(check: _Checker, data: Mapping[str, Any]) -> tuple[str, str]:
             raise check.fail("scanner", f"scanner is {value!r}; expected scanner: true")
         return "scanner", "scanner"
     if not isinstance(value, str) or not value.strip():
-        raise check.fail(key, f"{key} is {value!r}; expected a file name")
+        raise check.fail(key, f"{key} is {short(value)}; expected a file name")
     try:
         kind = source_kind(value)
     except InputError:
@@ -335,7 +348,7 @@ def _source(check: _Checker, data: Mapping[str, Any]) -> tuple[str, str]:
         what = ("a scene file (.yaml)" if key == "scene" else
                 "a cloud file (.ply, .pcd, .xyz, .npy)" if key == "cloud" else
                 "a scene file, a cloud file or scanner")
-        raise check.fail(key, f"{value!r} is not {what}")
+        raise check.fail(key, f"{short(value)} is not {what}")
     found = _find_file(value, check.path.parent)
     if found is None:
         raise check.fail(key, f"{value} does not exist; expected {key} to name a file, "
@@ -370,11 +383,17 @@ def load_script(path: str | Path, config: Config) -> TrialScript:
     source, kind = _source(check, data)
     speech = data.get("speech")
     if speech is not None and speech not in SPEECH_BACKENDS:
-        raise check.fail("speech", f"speech is {speech!r}; expected one of "
+        raise check.fail("speech", f"speech is {short(speech)}; expected one of "
                                    + ", ".join(SPEECH_BACKENDS))
     seed = data.get("seed")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
-        raise check.fail("seed", f"seed is {seed!r}; expected a whole number")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)
+                             or not 0 <= seed <= 2**63 - 1):
+        raise check.fail("seed", f"seed is {short(seed)}; expected a whole number from 0 to "
+                                 f"{2**63 - 1}")
+    may_fail = data.get("scans_may_fail", False)
+    if not isinstance(may_fail, bool):
+        raise check.fail("scans_may_fail", f"scans_may_fail is {short(may_fail)}; expected "
+                                           "true or false")
     steps_raw = data.get("steps")
     if not isinstance(steps_raw, list) or not steps_raw:
         raise check.fail("steps", "expected a list of steps (key:, keys:, wait:, expect:, "
@@ -388,4 +407,5 @@ def load_script(path: str | Path, config: Config) -> TrialScript:
                        participant=None if participant is None else str(participant),
                        source=source, source_kind=kind,
                        voice=None if voice is None else str(voice), speech=speech, seed=seed,
-                       steps=steps, description=str(data.get("description") or "").strip())
+                       steps=steps, description=str(data.get("description") or "").strip(),
+                       scans_may_fail=may_fail)
