@@ -8,7 +8,8 @@ Matching rules (also printed by ``guidedog evaluate --help``):
   wall lies along it: both found endpoints within 0.2 metres of the true wall's line,
   directions within 5 degrees, and the found segment covering at least half of the seen part.
 - doors, windows: found when a found one's centre is within 0.5 metres of the true centre;
-  a door's state is right when it equals the true state.
+  a door's state is right when it equals the true state. Only those the sensor reaches are
+  scored (ideal returns on or through them); a found one at an unseen one is not false.
 - what is scored: the hazards and objects the scanner can see at all (an ideal return in the
   hazard's region, on the object); the others are listed as unseen, not counted.
 - hazards: a true hazard whose region is within 6 metres is found when a found hazard of the
@@ -18,7 +19,14 @@ Matching rules (also printed by ``guidedog evaluate --help``):
   and every object (an overhang at a table, a low obstacle at a box are not false).
 - objects: a true object is found when a found object's centre is within
   max(0.5, half its footprint diagonal) metres of the true centre (each found object matched
-  once, nearest first); its class is right when equal.
+  once, nearest first); its class is right when equal (a wardrobe or a night stand may be
+  called a cupboard, a bag or shoes a box). A duplicate is a found object left unmatched
+  within the reach of a true object that another found object matched.
+- precision: a found wall is right when it lies along a true wall (endpoints within 0.2
+  metres of its line, within 5 degrees); a duplicate wall is a second found wall along the
+  same true wall. A found hazard is right when a true hazard of its family is within 0.5
+  metres (a low obstacle or an overhang also at a true object: a box, a table top); a false
+  urgent warning is an urgent found hazard that is not right.
 - map: obstacle recall is the share of true obstacle cells whose found cell, or a neighbour, is
   obstacle or hazard; walkable recall the share of true walkable cells found walkable;
   walkable precision the share of cells found walkable that are truly walkable, among the
@@ -37,6 +45,13 @@ from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
 from app.vocabulary import FAMILY
 
 HAZARD_RANGE_M = 6.0
+# a true class and the found classes that also count as right
+CLASS_ALSO = {"wardrobe": ("cupboard",), "nightstand": ("cupboard",), "bag": ("box",),
+              "shoes": ("box",)}
+
+
+def _class_right(true_cls: str, found_cls: str) -> bool:
+    return found_cls == true_cls or found_cls in CLASS_ALSO.get(true_cls, ())
 
 
 def _dist_to_poly(p: np.ndarray, poly: list[list[float]]) -> float:
@@ -46,7 +61,7 @@ def _dist_to_poly(p: np.ndarray, poly: list[list[float]]) -> float:
     return float(np.hypot(*(nearest_in_polygon(arr - p))))
 
 
-def _line_fit(found: dict[str, Any], true: dict[str, Any]) -> bool:
+def _line_fit(found: dict[str, Any], true: dict[str, Any], cover: bool = True) -> bool:
     a, b = np.asarray(true["start"]), np.asarray(true["end"])
     u = (b - a) / np.linalg.norm(b - a)
     n = np.array([-u[1], u[0]])
@@ -59,6 +74,8 @@ def _line_fit(found: dict[str, Any], true: dict[str, Any]) -> bool:
     s = sorted([float((fa - a) @ u), float((fb - a) @ u)])
     length = float(np.linalg.norm(b - a))
     overlap = max(0.0, min(s[1], length) - max(s[0], 0.0))
+    if not cover:       # precision: most of the found segment lies on the true wall
+        return overlap >= 0.5 * (s[1] - s[0])
     return overlap >= 0.5 * length
 
 
@@ -66,14 +83,19 @@ def score_walls(found: list[dict], true: list[dict]) -> dict[str, Any]:
     targets = [{"id": w["id"], **w["visible"]} for w in true
                if "visible" in w and w["visible"]["length"] >= 1.0]
     hit = [any(_line_fit(f, t) for f in found) for t in targets]
+    along = [[i for i, t in enumerate(true) if _line_fit(f, t, cover=False)] for f in found]
+    per_wall = [sum(1 for a in along if i in a) for i in range(len(true))]
     return {"true": len(targets), "found": int(sum(hit)), "detected": len(found),
-            "missed": [t["id"] for t, h in zip(targets, hit, strict=True) if not h]}
+            "missed": [t["id"] for t, h in zip(targets, hit, strict=True) if not h],
+            "right": sum(1 for a in along if a),
+            "duplicates": sum(max(0, n - 1) for n in per_wall)}
 
 
 def score_openings(found: list[dict], true: list[dict], with_state: bool) -> dict[str, Any]:
     used: set[int] = set()
     found_n = state_ok = 0
     missed = []
+    unseen = []
     for t in true:
         c = np.asarray(t["center"])
         best, dist = None, 0.5
@@ -81,15 +103,22 @@ def score_openings(found: list[dict], true: list[dict], with_state: bool) -> dic
             d = float(np.hypot(*(np.asarray(f["center"]) - c)))
             if i not in used and d <= dist:
                 best, dist = i, d
+        seen = t.get("seen", True)
+        if not seen:
+            unseen.append(t["id"])
         if best is None:
-            missed.append(t["id"])
+            if seen:
+                missed.append(t["id"])
             continue
         used.add(best)
+        if not seen:
+            continue
         found_n += 1
         if with_state and found[best]["state"] == t["state"]:
             state_ok += 1
-    out = {"true": len(true), "found": found_n, "detected": len(found),
-           "false": len(found) - len(used), "missed": missed}
+    out = {"true": len(true) - len(unseen), "found": found_n, "detected": len(found),
+           "false": len(found) - len(used), "missed": missed, "right": len(used),
+           "unseen": unseen}
     if with_state:
         out["state_right"] = state_ok
     return out
@@ -100,10 +129,14 @@ def score_hazards(found: list[dict], true: list[dict], objects: list[dict]) -> d
     unseen = [t["id"] for t in true if t["distance"] <= HAZARD_RANGE_M
               and not t.get("seen", True)]
     hit, missed, missed_down = 0, [], []
+    by_type: dict[str, dict[str, int]] = {}
     for t in targets:
         fam = FAMILY[t["type"]]
         ok = any(FAMILY[f["type"]] == fam
                  and _dist_to_poly(np.asarray(f["position"]), t["region"]) <= 0.5 for f in found)
+        row = by_type.setdefault(t["type"], {"true": 0, "found": 0, "detected": 0, "right": 0})
+        row["true"] += 1
+        row["found"] += ok
         if ok:
             hit += 1
         else:
@@ -118,9 +151,26 @@ def score_hazards(found: list[dict], true: list[dict], objects: list[dict]) -> d
                        <= 0.5 + math.hypot(*o["size"][:2]) / 2 for o in objects)
         if not (near_true or near_obj):
             false.append(f"{f['id']} ({f['type']})")
+    right = 0
+    false_urgent = []
+    for f in found:
+        p = np.asarray(f["position"])
+        ok = any(FAMILY[t["type"]] == FAMILY[f["type"]] and _dist_to_poly(p, t["region"]) <= 0.5
+                 for t in true)
+        if FAMILY[f["type"]] in ("low_obstacle", "overhang") and not ok:
+            ok = any(float(np.hypot(*(p - np.asarray(o["center"]))))    # a box, a table top
+                     <= 0.5 + math.hypot(*o["size"][:2]) / 2 for o in objects)
+        urgent_false = f.get("severity") == "urgent" and not ok
+        row = by_type.setdefault(f["type"], {"true": 0, "found": 0, "detected": 0, "right": 0})
+        row["detected"] += 1
+        row["right"] += ok
+        right += ok
+        if urgent_false:
+            false_urgent.append(f"{f['id']} ({f['type']}, {f.get('distance', 0):.1f} metres)")
     return {"true": len(targets), "found": hit, "detected": len(found), "false": len(false),
             "missed": missed, "missed_drops": missed_down, "false_items": false,
-            "unseen": unseen}
+            "unseen": unseen, "right": right, "false_urgent": len(false_urgent),
+            "false_urgent_items": false_urgent, "by_type": by_type}
 
 
 def score_objects(found: list[dict], true: list[dict]) -> dict[str, Any]:
@@ -146,10 +196,11 @@ def score_objects(found: list[dict], true: list[dict]) -> dict[str, Any]:
         got = found[t_used[ti]]["class"] if ti in t_used else "missed"
         confusion.setdefault(t["class"], {}).setdefault(got, 0)
         confusion[t["class"]][got] += 1
-        right += got == t["class"]
+        right += _class_right(t["class"], got)
+    duplicates = len({fi for _, ti, fi in pairs if ti in t_used and fi not in f_used})
     return {"true": len(true), "found": len(t_used), "class_right": right,
             "detected": len(found), "false": len(found) - len(f_used), "confusion": confusion,
-            "unseen": unseen}
+            "unseen": unseen, "right": len(t_used), "duplicates": duplicates}
 
 
 def score_grid(model: dict[str, Any], true_cells: np.ndarray, spec: GridSpec) -> dict[str, Any]:

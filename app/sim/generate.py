@@ -498,7 +498,7 @@ def _hazards(lay: _Layout, scanner: np.ndarray, outdoor: bool) -> None:
         elif kind == "stairs_up":
             rise = lay.u(0.14, 0.2)
             top = lay.height - 0.4 if lay.outline is not None else 3.0
-            steps = int(min(lay.rng.integers(2, 13), top // rise))
+            steps = int(min(int(lay.rng.integers(2, 13)), top // rise))
             run, width = lay.u(0.25, 0.33), lay.u(0.9, 2.5)
             direction = direction if lay.rng.random() < 0.7 else lay.u(0, 360)
             u = np.array([math.cos(math.radians(direction)), math.sin(math.radians(direction))])
@@ -536,11 +536,11 @@ def _hazards(lay: _Layout, scanner: np.ndarray, outdoor: bool) -> None:
             spot = lay.spot(length, 0.1, yaw, 0.02)
             if spot:
                 c = np.array(spot)
-                d = np.array([math.cos(math.radians(yaw)), math.sin(math.radians(yaw))])
-                a, b = c - d * length / 2, c + d * length / 2
+                along = np.array([math.cos(math.radians(yaw)), math.sin(math.radians(yaw))])
+                p0, p1 = c - along * length / 2, c + along * length / 2
                 lay.take(_rect_poly(*spot, length, 0.12, yaw))
-                floor.append({"type": "cable", "from": [_r(a[0]), _r(a[1])],
-                              "to": [_r(b[0]), _r(b[1])], "diameter": _r(lay.u(0.006, 0.03))})
+                floor.append({"type": "cable", "from": [_r(p0[0]), _r(p0[1])],
+                              "to": [_r(p1[0]), _r(p1[1])], "diameter": _r(lay.u(0.006, 0.03))})
                 lay.words.append("a cable on the floor")
 
 
@@ -611,7 +611,8 @@ def _scanner(lay: _Layout, mount_height: float | None) -> np.ndarray:
             break
     lay.take(_rect_poly(p[0], p[1], 1.0, 1.0, 0.0))       # room to stand
     ceiling = lay.height - 0.3 if lay.outline is not None else 3.0
-    height = mount_height if mount_height is not None else lay.u(0.5, 1.8)
+    drawn = lay.u(0.5, 1.8)              # drawn either way: a profile changes nothing else
+    height = mount_height if mount_height is not None else drawn
     height = min(height, ceiling)
     if lay.rng.random() < 0.4:
         tilt = [lay.u(-1.0, 1.0), lay.u(-1.0, 1.0)]

@@ -34,8 +34,11 @@ is the same scanner with every effect switched on.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Literal
+
+import numpy as np
 
 from app.errors import InputError
 
@@ -160,16 +163,16 @@ PROFILES: dict[str, SensorProfile] = {p.name: p for p in (
                   azimuth_step_deg=0.2, min_range_m=0.5, max_range_m=100.0,
                   effects=Effects(noise_sigma_m=0.01, noise_per_m=0.0002, mixed_pixel=0.5,
                                   dark_dropout=0.2, shiny_dropout=0.2, grazing_dropout=0.5,
-                                  glass_return=0.05, body_radius_m=0.2,
-                                  body_offset_m=(-0.1, 0.0), body_top_m=0.15, sway_deg=0.8)),
+                                  glass_return=0.05, body_radius_m=0.25,
+                                  body_offset_m=(-0.15, 0.0), body_top_m=0.12, sway_deg=0.8)),
     SensorProfile("lidar64", "a 64-beam spinning lidar on a 1.7 metre mount", "multibeam",
                   mount_height_m=1.7,
                   elevations_deg=tuple(2.0 - 26.9 * k / 63 for k in range(64)),
                   azimuth_step_deg=0.17, min_range_m=0.9, max_range_m=120.0,
                   effects=Effects(noise_sigma_m=0.007, noise_per_m=0.0002, mixed_pixel=0.5,
                                   dark_dropout=0.2, shiny_dropout=0.2, grazing_dropout=0.5,
-                                  glass_return=0.05, body_radius_m=0.2,
-                                  body_offset_m=(-0.1, 0.0), body_top_m=0.15, sway_deg=0.8)),
+                                  glass_return=0.05, body_radius_m=0.25,
+                                  body_offset_m=(-0.15, 0.0), body_top_m=0.12, sway_deg=0.8)),
 )}
 DEFAULT_PROFILE = "utm30lx"
 
@@ -202,3 +205,117 @@ def profile_names(text: str) -> list[str]:
 def without_effects(profile: SensorProfile) -> SensorProfile:
     """The same sensor and mount with no effect (the ground truth's ideal sensor)."""
     return replace(profile, effects=Effects())
+
+
+# ---------------------------------------------------------------------------------------------
+# The ray patterns of the other sensors (sensor frame: x forward, y left, z up, the level mount)
+
+def camera_rays(p: SensorProfile) -> np.ndarray:
+    """Unit directions ``(rows, columns, 3)`` of a depth camera's pixels, pitched down by the
+    mount (a pinhole over the field of view, [RS])."""
+    ty = math.tan(math.radians(p.h_fov_deg / 2))
+    tz = math.tan(math.radians(p.v_fov_deg / 2))
+    y = np.linspace(ty, -ty, p.columns)
+    z = np.linspace(tz, -tz, p.rows)
+    d = np.stack(np.broadcast_arrays(np.ones((p.rows, p.columns)), y[None, :], z[:, None]),
+                 axis=-1)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    a = math.radians(p.mount_pitch_deg)          # positive tips the optical axis down
+    rot = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+    return d @ rot.T
+
+
+def multibeam_rays(p: SensorProfile) -> tuple[np.ndarray, np.ndarray]:
+    """Unit directions ``(firings, beams, 3)`` of one revolution of a multi-beam lidar
+    ([VLP], [HDL]) and each firing's time in seconds (10 revolutions a second)."""
+    az = np.radians(np.arange(0.0, 360.0, p.azimuth_step_deg))
+    el = np.radians(np.asarray(p.elevations_deg))
+    d = np.stack(np.broadcast_arrays(np.cos(el)[None, :] * np.cos(az)[:, None],
+                                     np.cos(el)[None, :] * np.sin(az)[:, None],
+                                     np.sin(el)[None, :]), axis=-1)
+    return d, np.arange(len(az)) * (0.1 / len(az))
+
+
+# ---------------------------------------------------------------------------------------------
+# The effects, each on whole arrays of rays (no loop over points)
+
+def sway(directions: np.ndarray, t_s: np.ndarray, e: Effects, phase: float) -> np.ndarray:
+    """Directions turned by the wearer's slow sway in pitch and roll at each ray's time
+    ([WIN]); the sensor still reports them along the unswayed directions."""
+    w = 2 * math.pi / e.sway_period_s
+    a = math.radians(e.sway_deg)
+    pitch = a * np.sin(w * t_s + phase)
+    roll = a * np.sin(0.77 * w * t_s + 2.1 * phase)
+    omega = np.stack(np.broadcast_arrays(roll, pitch, np.zeros_like(pitch)), axis=-1)
+    out = directions + np.cross(omega, directions)       # small angles: R d = d + w x d
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
+def body_range(directions: np.ndarray, height_m: float, e: Effects) -> np.ndarray:
+    """Range along each sensor-frame ray to the wearer's or platform's body: a vertical
+    cylinder of ``body_radius_m`` round ``body_offset_m`` from ``body_top_m`` below the sensor
+    to the floor (inf where the ray misses it)."""
+    out = np.full(directions.shape[:-1], np.inf)
+    if e.body_radius_m <= 0:
+        return out
+    ox, oy = -e.body_offset_m[0], -e.body_offset_m[1]      # the sensor relative to the axis
+    dx, dy, dz = directions[..., 0], directions[..., 1], directions[..., 2]
+    a = dx * dx + dy * dy
+    b = 2 * (ox * dx + oy * dy)
+    c = ox * ox + oy * oy - e.body_radius_m ** 2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        disc = b * b - 4 * a * c
+        t_side = (-b - np.sqrt(disc)) / (2 * a)
+        z = t_side * dz
+        side = (disc >= 0) & (t_side > 0) & (z <= -e.body_top_m) & (z >= -height_m)
+        out[side] = t_side[side]
+        # the body's top: a disc at z = -body_top_m
+        t_top = -e.body_top_m / dz
+        px, py = ox + t_top * dx, oy + t_top * dy
+        top = (dz < 0) & (px * px + py * py <= e.body_radius_m ** 2) & (t_top < out)
+    out[top] = t_top[top]
+    return out
+
+
+def mixed_pixels(r: np.ndarray, e: Effects, rng: np.random.Generator) -> np.ndarray:
+    """At a depth edge between two neighbouring beams (along the last axis), the farther beam
+    returns, with chance ``mixed_pixel``, a point between the two surfaces ([POM], [HEB])."""
+    if e.mixed_pixel <= 0 or r.shape[-1] < 2:
+        return r
+    out = r.copy()
+    a, b = r[..., :-1], r[..., 1:]
+    with np.errstate(invalid="ignore"):
+        edge = np.isfinite(a) & np.isfinite(b) & (np.abs(a - b) > e.edge_jump_m)
+    pick = edge & (rng.random(edge.shape) < e.mixed_pixel)
+    near, far = np.minimum(a, b), np.maximum(a, b)
+    with np.errstate(invalid="ignore"):
+        mixed = near + rng.random(edge.shape) * (far - near)
+    far_is_b = b > a
+    idx = np.nonzero(pick)
+    col = idx[-1] + far_is_b[idx].astype(np.int64)     # the farther beam of the pair
+    out[(*idx[:-1], col)] = mixed[idx]
+    return out
+
+
+def noisy(r: np.ndarray, e: Effects, rng: np.random.Generator) -> np.ndarray:
+    """Range noise whose sigma grows with range ([UTM], [KHO], [VLP]), capped."""
+    sigma = e.noise_sigma_m + e.noise_per_m * np.nan_to_num(r, posinf=0.0) \
+        + e.noise_per_m2 * np.nan_to_num(r, posinf=0.0) ** 2
+    err = np.clip(rng.standard_normal(r.shape), -e.noise_cap_sigmas, e.noise_cap_sigmas)
+    return r + err * sigma
+
+
+def dropped(labels: np.ndarray, cos_incidence: np.ndarray, e: Effects, random_dropout: float,
+            rng: np.random.Generator) -> np.ndarray:
+    """Which returns are lost: dark and shiny surfaces, grazing incidence ([DEM], [RS]) and the
+    sensor's random drop-outs."""
+    p = np.full(labels.shape, random_dropout)
+    if e.dark_dropout:
+        p = np.maximum(p, np.isin(labels, DARK_LABELS) * e.dark_dropout)
+    if e.shiny_dropout:
+        p = np.maximum(p, np.isin(labels, SHINY_LABELS) * e.shiny_dropout)
+    if e.grazing_dropout:
+        inc = np.degrees(np.arccos(np.clip(np.abs(cos_incidence), 0.0, 1.0)))
+        p = np.maximum(p, np.clip((inc - e.grazing_deg) / (90.0 - e.grazing_deg), 0, 1)
+                       * e.grazing_dropout)
+    return rng.random(labels.shape) < p

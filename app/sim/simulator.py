@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,10 +20,13 @@ import open3d as o3d
 from app.config import Config, ScannerConfig
 from app.scan.lines import Cloud, ScanLines, assemble, beam_rays, beam_times_ms, concat
 from app.scan.lines import interpolate_phi as _interp
+from app.sim import profiles as prof
 from app.sim.meshes import Part, scene_parts
+from app.sim.profiles import Effects, SensorProfile
 from app.sim.scene import ScannerPose, Scene, load_scene
 
 NO_HIT = "none"
+BODY = "body"           # what a return from the wearer's or the platform's own body is labelled
 
 
 def pose_matrix(pose: ScannerPose) -> tuple[np.ndarray, np.ndarray]:
@@ -50,18 +54,22 @@ def _raycaster(parts: list[Part]) -> o3d.t.geometry.RaycastingScene:
 
 
 class Simulator:
-    """Casts the spinning scanner's beams at one scene.
+    """Casts a sensor's beams at one scene: by default the spinning scanner of ``scanner.md``.
 
     Args:
         scene: the loaded scene.
         geom: the scanner's geometry, timing, noise and calibration.
         pose: where the scanner stands (default: the scene's own scanner pose).
+        profile: the sensor, its mount and its effects (``app.sim.profiles``; default: the
+            paper's UTM-30LX with the ``scanner.md`` noise only).
     """
 
-    def __init__(self, scene: Scene, geom: ScannerConfig, pose: ScannerPose | None = None):
+    def __init__(self, scene: Scene, geom: ScannerConfig, pose: ScannerPose | None = None,
+                 profile: SensorProfile | None = None):
         self.scene = scene
         self.geom = geom
-        self.pose = pose or scene.scanner
+        self.profile = profile or prof.get_profile(None)
+        self.pose = self._mounted(pose or scene.scanner)
         parts = scene_parts(scene)
         # opaque parts first, in the scene's order (their geometry ids), then the glass
         self.parts: list[Part] = [p for p in parts if not p.glass] + [p for p in parts if p.glass]
@@ -69,30 +77,50 @@ class Simulator:
         self._raycaster = _raycaster(self.parts[:self.n_opaque])
         self._glass = _raycaster(self.parts[self.n_opaque:]) if self.n_opaque < len(parts) \
             else None
-        self.labels = np.array([p.label for p in self.parts] + [NO_HIT])
-        self.instances = np.array([p.instance for p in self.parts] + [NO_HIT])
+        # part indices, then "nothing" (len(parts)), then the body (len(parts) + 1)
+        self.labels = np.array([p.label for p in self.parts] + [NO_HIT, BODY])
+        self.instances = np.array([p.instance for p in self.parts] + [NO_HIT, BODY])
 
     @classmethod
-    def from_scene_file(cls, path: str | Path, config: Config) -> Simulator:
+    def from_scene_file(cls, path: str | Path, config: Config,
+                        profile: SensorProfile | None = None) -> Simulator:
         """A simulator for the scene file at ``path``."""
-        return cls(load_scene(path), config.scanner)
+        return cls(load_scene(path), config.scanner, profile=profile)
 
     def with_pose(self, pose: ScannerPose) -> Simulator:
         """The same scene seen from another pose (the meshes are shared, not rebuilt)."""
         other = object.__new__(Simulator)
         other.__dict__.update(self.__dict__)
-        other.pose = pose
+        other.pose = self._mounted(pose)
         return other
+
+    def _mounted(self, pose: ScannerPose) -> ScannerPose:
+        """The pose at the profile's fixed mount height (under the ceiling), if it has one."""
+        h = self.profile.mount_height_m
+        if h is None:
+            return pose
+        if self.scene.room is not None and self.scene.room.ceiling:
+            h = min(h, self.scene.room.height - 0.1)
+        return replace(pose, height=h)
+
+    @property
+    def effects(self) -> Effects:
+        """The profile's effects."""
+        return self.profile.effects
 
     # -- casting ----------------------------------------------------------------------------
 
-    def cast(self, origins: np.ndarray, directions: np.ndarray) -> tuple[np.ndarray,
-                                                                        np.ndarray]:
+    def cast(self, origins: np.ndarray, directions: np.ndarray,
+             cos_incidence: np.ndarray | None = None,
+             glass: np.random.Generator | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Cast sensor-frame rays; return the exact range (inf: no hit) and the part index.
 
         Args:
             origins: ``(..., 3)`` ray origins, sensor frame.
             directions: ``(..., 3)`` unit directions, sensor frame.
+            cos_incidence: filled, when given, with the cosine between each ray and the
+                normal of what it hit (the rays' shape).
+            glass: the random source of the glass's few returns (None: glass passes all).
 
         Returns:
             ``(ranges, part)``: float64 metres and int64 indices into ``self.parts``
@@ -107,6 +135,19 @@ class Simulator:
         t = hit["t_hit"].numpy().astype(np.float64).reshape(shape)
         ids = hit["geometry_ids"].numpy().astype(np.int64).reshape(shape)
         ids[ids >= self.n_opaque] = len(self.parts)
+        if cos_incidence is not None:
+            normals = hit["primitive_normals"].numpy().astype(np.float64).reshape(*shape, 3)
+            cos_incidence[...] = np.einsum("...k,...k->...", normals, rays[..., 3:])
+        if glass is not None and self._glass is not None and self.effects.glass_return > 0:
+            # glass passes most beams ([RS], scanner.md): a few return from the pane
+            g = self._glass.cast_rays(o3d.core.Tensor(rays.reshape(-1, 6)))
+            tg = g["t_hit"].numpy().astype(np.float64).reshape(shape)
+            back = (tg < t) & (glass.random(shape) < self.effects.glass_return)
+            t[back] = tg[back]
+            ids[back] = self.n_opaque + g["geometry_ids"].numpy().astype(np.int64).reshape(
+                shape)[back]
+            if cos_incidence is not None:
+                cos_incidence[back] = 1.0
         if self.scene.room is None:
             # outdoors the ground is a disc of radius ``ground`` around the scanner's place
             with np.errstate(invalid="ignore"):
@@ -177,6 +218,74 @@ class Simulator:
             yield ScanLines(stamp_ms=stamps, ranges_m=r.astype(np.float32), phi_deg=phi,
                             labels=self.labels[part])
 
+    def _real(self, origins: np.ndarray, directions: np.ndarray, t_s: np.ndarray,
+              rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Ranges and part indices of rays with the profile's effects, in the order a real
+        sensor makes them: the sway moves the rays, the body and glass intercept them, the
+        edges mix, the noise is added and the lost returns dropped (NaN)."""
+        e = self.effects
+        cast_dirs = directions
+        if e.sway_deg:
+            cast_dirs = prof.sway(directions, t_s, e, phase=float(rng.uniform(0, 2 * np.pi)))
+        cos_inc = np.ones(directions.shape[:-1])
+        r, part = self.cast(origins, cast_dirs, cos_incidence=cos_inc, glass=rng)
+        body = prof.body_range(cast_dirs, self.pose.height, e)
+        on_body = body < r
+        r[on_body] = body[on_body]
+        part[on_body] = len(self.parts) + 1
+        r = prof.mixed_pixels(r, e, rng)
+        if e.own_noise:
+            r = prof.noisy(r, e, rng)
+            random_dropout = self.geom.dropout if e.dropout is None else e.dropout
+        else:
+            r = self._noisy(r, rng)
+            random_dropout = 0.0 if e.dropout is None else e.dropout  # _noisy drops its own
+        lost = prof.dropped(self.labels[part], cos_inc, e, random_dropout, rng)
+        r[lost] = np.nan
+        return r, part
+
+    def _spinning_real(self, seed: int, block: int) -> Iterator[ScanLines]:
+        """The sweep with the profile's effects (see :meth:`_real`)."""
+        g = self.geom
+        rng = np.random.default_rng(seed)
+        read_t, read_pos = self.servo_reads()
+        n = self.line_count()
+        for start in range(0, n, block):
+            stamps = np.arange(start, min(n, start + block)) * g.line_period_ms
+            beam_t = beam_times_ms(stamps, g)
+            origins, directions = beam_rays(self.true_phi(beam_t), g)
+            r, part = self._real(origins, directions, beam_t / 1000.0, rng)
+            r[~(r < g.max_range_m)] = np.nan
+            yield ScanLines(stamp_ms=stamps, ranges_m=r.astype(np.float32),
+                            phi_deg=_interp(beam_t, read_t, read_pos, g),
+                            labels=self.labels[part])
+
+    def _pattern(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A camera's or a multi-beam lidar's rays: origins, directions ``(L, B, 3)`` and
+        each ray's time in seconds ``(L, B)``."""
+        p = self.profile
+        if p.kind == "camera":
+            d = prof.camera_rays(p)
+            t = np.zeros(d.shape[:-1])
+        else:
+            d, t_line = prof.multibeam_rays(p)
+            t = np.broadcast_to(t_line[:, None], d.shape[:-1])
+        return np.zeros_like(d), d, t
+
+    def _pattern_cloud(self, seed: int, noise: bool) -> Cloud:
+        """A camera's frame or a multi-beam lidar's revolution as a sensor-frame cloud."""
+        p = self.profile
+        origins, directions, t_s = self._pattern()
+        if noise:
+            r, part = self._real(origins, directions, t_s, np.random.default_rng(seed))
+        else:
+            r, part = self.cast(origins, directions)
+        with np.errstate(invalid="ignore"):
+            ok = np.isfinite(r) & (r >= p.min_range_m) & (r <= p.max_range_m)
+        pts = origins[ok] + directions[ok] * r[ok, None]
+        line = np.broadcast_to(np.arange(r.shape[0])[:, None], r.shape)[ok]
+        return Cloud(points=pts, labels=self.labels[part[ok]], line=line)
+
     def _noisy(self, r: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         g = self.geom
         far = r > g.far_range_m
@@ -189,8 +298,17 @@ class Simulator:
 
     def ideal_hits(self) -> tuple[np.ndarray, np.ndarray]:
         """Every beam of the sweep cast exactly (no noise, no drop-outs): world-frame hit points
-        ``(N, 3)`` and the index of the part each hit, for the ground truth."""
+        ``(N, 3)`` and the index of the part each hit, for the ground truth (the profile's own
+        ray pattern, range and mount: what this sensor could see at all)."""
         g = self.geom
+        if self.profile.kind != "spinning":
+            origins, directions, _ = self._pattern()
+            r, part = self.cast(origins, directions)
+            p = self.profile
+            with np.errstate(invalid="ignore"):
+                ok = np.isfinite(r) & (r >= p.min_range_m) & (r <= p.max_range_m)
+            rot, trans = pose_matrix(self.pose)
+            return (origins[ok] + directions[ok] * r[ok, None]) @ rot.T + trans, part[ok]
         stamps = np.arange(self.line_count()) * g.line_period_ms
         origins, directions = beam_rays(self.true_phi(beam_times_ms(stamps, g)), g)
         r, part = self.cast(origins, directions)
@@ -200,9 +318,16 @@ class Simulator:
         return pts, part[ok]
 
     def scan_lines(self, seed: int = 0, noise: bool = True) -> ScanLines:
-        """The whole sweep's lines."""
+        """The whole sweep's lines (the spinning scanner's profiles only)."""
+        if self.profile.kind != "spinning":
+            raise ValueError(f"profile {self.profile.name} has no scan lines")
+        if noise and self.effects != Effects():
+            return concat(list(self._spinning_real(seed, 20)))
         return concat(list(self.lines(seed=seed, noise=noise)))
 
     def scan(self, seed: int = 0, noise: bool = True) -> Cloud:
-        """One whole sweep, assembled into the sensor-frame cloud with a label per point."""
+        """One whole sweep (a camera's frame, a lidar's revolution), as the sensor-frame cloud
+        with a label per point."""
+        if self.profile.kind != "spinning":
+            return self._pattern_cloud(seed, noise)
         return assemble(self.scan_lines(seed=seed, noise=noise), self.geom)

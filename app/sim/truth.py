@@ -32,7 +32,11 @@ FLOOR_LABELS = ("floor",)
 SURFACE_LABELS = ("floor", "stairs", "step", "ramp", "drop_off", "ceiling")
 GROUND_LABELS = ("floor", "stairs", "step", "ramp", "drop_off")
 OBJECT_LIKE = ("box", "bin", "chair", "table", "desk", "sofa", "cupboard", "shelf", "lamp",
-               "person", "pole", "bench")
+               "person", "pole", "bench", "bed", "wardrobe", "nightstand", "bag", "shoes", "sign")
+# an object whose underside is this high above the floor (a wall shelf, a sign) is an overhang
+# up to OVERHANG_MAX_M: a walking person's head and chest meet it, their feet do not
+OVERHANG_MIN_M = 0.3
+OVERHANG_MAX_M = 2.0
 
 
 class TruthFrame:
@@ -98,6 +102,17 @@ def _hazard_of(f: FloorFeature, frame: TruthFrame) -> dict[str, Any] | None:
     return out
 
 
+def _opening_seen(hits: np.ndarray, a: np.ndarray, u: np.ndarray, at: float, width: float,
+                  top: float) -> bool:
+    """Whether ideal returns reach a door or a window: on its leaf or frame, its jambs, or
+    through it (within 0.4 metres of the wall's line, 0.2 metres beside the opening)."""
+    rel = hits[:, :2] - a
+    s = rel @ u - at
+    d = rel @ np.array([u[1], -u[0]])
+    near = (np.abs(s) <= width / 2 + 0.2) & (np.abs(d) <= 0.4) & (hits[:, 2] <= top)
+    return bool(np.count_nonzero(near) >= 5)
+
+
 def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
     """The scene's true walls, doors, windows, hazards, objects, floor and floor map.
 
@@ -132,7 +147,9 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
             for o in (o for o in scene.openings if o.wall == w):
                 c = frame.xy(a + u * o.at)
                 item = {"wall": f"wall-{w + 1}", "center": [_r(c[0]), _r(c[1])],
-                        "width": o.width, **placed(c)}
+                        "width": o.width, **placed(c),
+                        "seen": _opening_seen(hits, a, u, o.at, o.width,
+                                              o.height if o.type == "door" else o.top)}
                 if o.type == "door":
                     doors.append({**item, "id": f"door-{len(doors) + 1}", "state": o.state})
                 else:
@@ -148,25 +165,30 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
         c = frame.xy(o.position)
         objects.append({"id": f"object-{k + 1}", "class": o.cls, "center": [_r(c[0]), _r(c[1])],
                         "size": list(o.size), "yaw": _r(frame.yaw_user(o.yaw)), **placed(c)})
-        if o.size[2] <= LOW_OBSTACLE_MAX_M:
+        low = o.elevation <= 0.0 and o.size[2] <= LOW_OBSTACLE_MAX_M
+        if low or OVERHANG_MIN_M <= o.elevation < OVERHANG_MAX_M:
             half = np.array(o.size[:2]) / 2
             corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * half
             cy, sy = math.cos(math.radians(o.yaw)), math.sin(math.radians(o.yaw))
             world = corners @ np.array([[cy, sy], [-sy, cy]]) + o.position
             poly = frame.xy(world)
             near = nearest_in_polygon(poly)
-            hazards.append({"id": f"hazard-{len(hazards) + 1}", "type": "low_obstacle",
+            hazards.append({"id": f"hazard-{len(hazards) + 1}",
+                            "type": "low_obstacle" if low else "overhang",
                             "position": [_r(near[0]), _r(near[1])],
                             "region": [[_r(x), _r(y)] for x, y in poly],
-                            "height": _r(o.size[2]), **placed(near), "feature": o.cls})
+                            "height": _r(o.size[2] if low else o.elevation), **placed(near),
+                            "feature": o.cls, "object": k})
     # what the scanner can see at all: a hazard with an ideal return in its region, an object
     # with one on it (evaluate scores only these; the rest are listed as unseen)
     ground = np.isin(sim.labels[part], GROUND_LABELS)       # returns from the floor's surfaces
     hits_xy = frame.xy(hits[ground, :2])
     for h in hazards:
         poly = np.array(h["region"])
-        if h["feature"] in ("cable", *OBJECT_LIKE):
-            h["seen"] = True                                   # judged as its object is
+        if "object" in h:
+            h["seen"] = bool((instance == f"object-{h.pop('object')}").any())  # as its object
+        elif h["feature"] == "cable":
+            h["seen"] = True
         else:
             h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
     for k, o in enumerate(objects):
