@@ -58,6 +58,16 @@ def _note(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
+def _ask(question: str) -> str:
+    """An answer step without a scripted answer: the question on its own line, the
+    participant's (or the researcher's) answer typed after it."""
+    print(f"Question: {question}", flush=True)
+    try:
+        return input("Answer: ")
+    except EOFError:
+        return ""
+
+
 def run(config: Config, args: argparse.Namespace) -> int:
     """Run, summarise or replay.
 
@@ -97,7 +107,8 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
     log_path = Path(args.log) if args.log else default_log_path(script, run_config,
                                                                 participant)
     runner = TrialRunner(script, run_config, log_path, participant=participant, out=_out,
-                         show_said=not run_config.quiet)
+                         show_said=not run_config.quiet,
+                         ask=_ask if sys.stdin is not None and sys.stdin.isatty() else None)
     result = runner.run()
     if runner.log_error:
         raise GuidedogError(runner.log_error)

@@ -46,6 +46,8 @@ def speech_listener(sink: Callable[..., None]) -> Callable[[SpeechEvent], None]:
         if event.kind == "start":
             sink("speech", text=event.text, priority=priority, interrupted=False, **extra)
         elif event.kind == "end":
+            if event.spoken_s is not None:     # heard for this long, by the backend's timing
+                extra["spoken_s"] = round(event.spoken_s, 3)
             sink("speech_end", text=event.text, priority=priority,
                  completed=bool(event.completed), **extra)
         elif event.kind == "dropped":

@@ -2,7 +2,11 @@
 
 A backend's :meth:`Backend.start` begins one utterance and returns a :class:`Playback`
 at once; :meth:`Playback.wait` blocks until it ends and :meth:`Playback.cancel` cuts it off
-immediately (for espeak-ng: kill the process). The queue worker of
+immediately (for espeak-ng: kill the process). After ``wait``, :attr:`Playback.spoken_s` is
+how long the listener actually heard it, from the backend's own timing (0 for text and none,
+which voice nothing; the audio's length for the record and WAV backends; the process's run
+for espeak-ng, 0 when it could not play; from speech-dispatcher's BEGIN to its END or CANCEL
+event). The queue worker of
 :class:`~app.speech.speaker.Speaker` is the only caller of ``start`` and ``wait``;
 ``cancel`` may come from any thread.
 """
@@ -13,6 +17,7 @@ import contextlib
 import json
 import logging
 import re
+import shutil
 import subprocess
 import tempfile
 import threading
@@ -41,6 +46,9 @@ class Utterance:
 class Playback(Protocol):
     """One utterance being spoken."""
 
+    spoken_s: float
+    """Seconds of it the listener heard, once :meth:`wait` has returned."""
+
     def wait(self) -> bool:
         """Block until it ends; return True when it ended by itself (was not cancelled)."""
         ...
@@ -65,7 +73,9 @@ class Backend(Protocol):
 
 
 class DonePlayback:
-    """An utterance that is over as soon as it starts (text, none)."""
+    """An utterance that is over as soon as it starts (text, none): nothing is voiced."""
+
+    spoken_s = 0.0
 
     def wait(self) -> bool:
         """Returns True at once."""
@@ -88,12 +98,14 @@ class TimedPlayback:
         self._on_end = on_end
         self._started = time.monotonic()
         self._stopped_at: float | None = None
+        self.spoken_s = 0.0
 
     def wait(self) -> bool:
         """Sleep on an event until the duration is over or :meth:`cancel` is called."""
         remaining = self._duration - (time.monotonic() - self._started)
         cancelled = self._cancelled.wait(max(0.0, remaining))
         played = (self._stopped_at or time.monotonic()) - self._started
+        self.spoken_s = min(played, self._duration)
         if self._on_end is not None:
             self._on_end(not cancelled, min(played, self._duration))
             self._on_end = None
@@ -143,15 +155,31 @@ class TextBackend:
 
 
 class EspeakPlayback:
-    """One espeak-ng process; cancelling kills it."""
+    """One espeak-ng process; cancelling kills it.
+
+    espeak-ng exits 0 even when it cannot open the sound device, printing ``error: ...``;
+    then nothing was heard: :meth:`wait` returns False and :attr:`spoken_s` is 0.
+    """
 
     def __init__(self, proc: subprocess.Popen[bytes]) -> None:
         self.proc = proc
         self._cancelled = False
+        self._started = time.monotonic()
+        self.spoken_s = 0.0
+        self.error = ""
 
     def wait(self) -> bool:
-        """Wait for the process to exit."""
+        """Wait for the process to exit; False when cut off or when it could not play."""
         self.proc.wait()
+        took = time.monotonic() - self._started
+        if self.proc.stderr is not None:
+            with contextlib.suppress(OSError, ValueError):
+                lines = self.proc.stderr.read().decode("utf-8", "replace").splitlines()
+                self.error = next((ln for ln in lines if ln.startswith("error")), "")
+                self.proc.stderr.close()
+        if self.error:
+            return False
+        self.spoken_s = took
         return not self._cancelled
 
     def cancel(self) -> None:
@@ -195,8 +223,9 @@ class EspeakBackend:
             OSError: espeak-ng could not be started.
         """
         stdout = subprocess.PIPE if self.sink == "pipe" else subprocess.DEVNULL
+        stderr = subprocess.DEVNULL if self.sink == "pipe" else subprocess.PIPE
         proc = subprocess.Popen(self.command(utterance.voice), stdin=subprocess.PIPE,
-                                stdout=stdout, stderr=subprocess.DEVNULL)
+                                stdout=stdout, stderr=stderr)
         assert proc.stdin is not None
         try:
             proc.stdin.write(utterance.text.encode("utf-8") + b"\n")
@@ -300,11 +329,19 @@ class WavBackend(RecordBackend):
             program: the espeak-ng executable.
             clock: the times written into the records.
         """
+        #: a folder this backend made, removed again by :meth:`close`
+        self.temporary = out_dir is None
         if out_dir is None:
             out_dir = Path(tempfile.mkdtemp(prefix="guidedog-wav-"))
             log.info("espeak-to-wav: writing WAV files to %s", out_dir)
         super().__init__(out_dir, clock)
         self.program = program
+
+    def close(self) -> None:
+        """Records stay readable; a temporary folder of WAV files is removed (the WAVs are
+        kept only in a folder that was given, ``speech.wav_dir``)."""
+        if self.temporary and self.out_dir is not None:
+            shutil.rmtree(self.out_dir, ignore_errors=True)
 
     def start(self, utterance: Utterance) -> Playback:
         """Synthesise to WAV, then play it for its length."""

@@ -51,6 +51,8 @@ class SpeechEvent:
         t: the speaker's clock when it happened.
         completed: for ``end``: said in full (False: cut off).
         reason: for ``dropped``: ``cleared``, ``replaced``, ``stale`` or ``stopped``.
+        spoken_s: for ``end``: how long the listener heard it, by the backend's own timing
+            (:attr:`~app.speech.backends.Playback.spoken_s`; 0 when nothing was voiced).
     """
 
     kind: Literal["start", "end", "merged", "dropped"]
@@ -59,6 +61,7 @@ class SpeechEvent:
     t: float
     completed: bool | None = None
     reason: str = ""
+    spoken_s: float | None = None
 
 
 Listener = Callable[[SpeechEvent], None]
@@ -146,6 +149,16 @@ class Speaker:
         for old in dropped:
             self._emit("dropped", old, reason="stopped")
 
+    def hush(self) -> None:
+        """Cut off information speech, speaking or queued; warnings go on (a key press)."""
+        with self._cond:
+            current, dropped = self._queue.hush()
+            playback = self._playback if current is not None else None
+        if playback is not None:
+            playback.cancel()
+        for old in dropped:
+            self._emit("dropped", old, reason="stopped")
+
     def wait_idle(self, timeout: float | None = None) -> bool:
         """Block until nothing is speaking or queued.
 
@@ -186,12 +199,13 @@ class Speaker:
     # -- the speaking thread -----------------------------------------------------------
 
     def _emit(self, kind: Literal["start", "end", "merged", "dropped"], msg: Message,
-              completed: bool | None = None, reason: str = "") -> None:
+              completed: bool | None = None, reason: str = "",
+              spoken_s: float | None = None) -> None:
         if self._listener is None:
             return
         try:
             self._listener(SpeechEvent(kind, msg.text, msg.priority, self._clock(), completed,
-                                       reason))
+                                       reason, spoken_s))
         except Exception:  # a broken listener must not silence the speaker
             log.exception("speech listener failed")
 
@@ -228,11 +242,17 @@ class Speaker:
             playback.cancel()
         self._emit("start", msg)
         completed = playback.wait() and not msg.interrupted and not failed
+        error = getattr(playback, "error", "")
+        if error and not self._failed_once:
+            log.warning("speech backend %s could not play (%s); messages are not heard",
+                        self.backend.name, error)
+            self._failed_once = True
+        spoken = float(getattr(playback, "spoken_s", 0.0) or 0.0)
         with self._cond:
             self._playback = None
             self._queue.finish(msg, completed)
             self._cond.notify_all()
-        self._emit("end", msg, completed=completed)
+        self._emit("end", msg, completed=completed, spoken_s=0.0 if failed else spoken)
 
 
 def make_backend(speech: SpeechConfig, stream: IO[str] | None = None, *,

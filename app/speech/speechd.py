@@ -12,6 +12,7 @@ import os
 import queue
 import socket
 import threading
+import time
 from pathlib import Path
 
 from app.speech.backends import Utterance
@@ -42,6 +43,10 @@ class SpeechdPlayback:
         self.msg_id = msg_id
         self.done = threading.Event()
         self.completed = False
+        self.began: float | None = None
+        """When the server said BEGIN (monotonic seconds); None until it does."""
+        self.spoken_s = 0.0
+        """From BEGIN to END or CANCEL: how long the server spoke it."""
 
     def wait(self) -> bool:
         """Wait for the server's END (True) or CANCELED (False) event."""
@@ -79,7 +84,8 @@ class SpeechdBackend:
         self._send_lock = threading.Lock()
         self._state = threading.Lock()
         self._playing: dict[str, SpeechdPlayback] = {}
-        self._ended: dict[str, bool] = {}
+        self._ended: dict[str, tuple[bool, float]] = {}
+        self._begun: dict[str, float] = {}
         self._reader = threading.Thread(target=self._read, name="guidedog-ssip", daemon=True)
         self._reader.start()
         user = os.environ.get("USER") or os.environ.get("LOGNAME") or "user"
@@ -131,14 +137,22 @@ class SpeechdBackend:
 
     def _event(self, code: str, lines: list[str]) -> None:
         completed = _EVENTS[code]
-        if completed is None or len(lines) < 2:
+        if len(lines) < 2:
             return
         msg_id = lines[0][4:]
+        now = time.monotonic()
         with self._state:
+            if completed is None:
+                self._begun[msg_id] = now
+                if msg_id in self._playing:
+                    self._playing[msg_id].began = now
+                return
+            began = self._begun.pop(msg_id, None)
             playback = self._playing.pop(msg_id, None)
             if playback is None:
-                self._ended[msg_id] = completed
+                self._ended[msg_id] = (completed, 0.0 if began is None else now - began)
                 return
+        playback.spoken_s = 0.0 if began is None else now - began
         playback.completed = completed
         playback.done.set()
 
@@ -160,9 +174,10 @@ class SpeechdBackend:
         playback = SpeechdPlayback(self, msg_id)
         with self._state:
             if msg_id in self._ended:
-                playback.completed = self._ended.pop(msg_id)
+                playback.completed, playback.spoken_s = self._ended.pop(msg_id)
                 playback.done.set()
             else:
+                playback.began = self._begun.get(msg_id)
                 self._playing[msg_id] = playback
         return playback
 

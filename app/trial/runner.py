@@ -12,7 +12,12 @@ each) and to an in-memory :class:`Recorder` that ``wait`` steps watch.
 
 Added event types (``trial-log.md`` allows more): ``said`` (``text``: one announced line),
 ``step`` (``step``, ``of``, ``kind``, ``args``) before each step and ``step_done``
-(``step``, ``of``, ``outcome``: done / failed / timed out, ``detail``) after it.
+(``step``, ``of``, ``outcome``: done / failed / timed out, ``detail``) after it, and
+``answer`` (``question``, ``answer``, ``correct``: the expected answer or null, ``right``:
+true / false / null) for an answer step.
+
+``said`` is what was printed; ``heard`` is stricter: a ``speech_end`` with ``completed`` true,
+the message spoken to its end by the backend, not cut off by a later key and not dropped.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from app.config import Config, plain
 from app.console import JsonlEventLog, build_session
 from app.console.browse import all_items
 from app.console.session import ConsoleSession
-from app.trial.script import ScriptError, Step, TrialScript, metres
+from app.trial.script import DEFAULT_WAIT_S, ScriptError, Step, TrialScript, metres
 
 Out = Callable[[str], None]
 
@@ -219,11 +224,14 @@ class TrialRunner:
         out: prints one line of output (default ``print``).
         show_said: print every line the console says, as ``said: ...``.
         sleep: waits for pause steps (injected in tests).
+        ask: asks the participant a question at the terminal and returns the answer, for
+            answer steps without a scripted ``given`` answer; None when there is no one to ask.
     """
 
     def __init__(self, script: TrialScript, config: Config, log_path: Path, *,
                  participant: str | None = None, out: Out | None = None,
-                 show_said: bool = True, sleep: Callable[[float], None] = time.sleep) -> None:
+                 show_said: bool = True, sleep: Callable[[float], None] = time.sleep,
+                 ask: Callable[[str], str] | None = None) -> None:
         self.script = script
         self.config = config
         self.log_path = Path(log_path)
@@ -233,6 +241,8 @@ class TrialRunner:
         self._out = out or (lambda line: print(line, flush=True))
         self._show_said = show_said
         self._sleep = sleep
+        self._ask = ask
+        self._heard_from = 0
         self.said: list[tuple[str, int]] = []
         self._expect_from = 0
         self._last_expect = 0
@@ -372,7 +382,9 @@ class TrialRunner:
             self._wait_from = found.index + 1
             return True, f"after {time.monotonic() - start:.1f} seconds"
         if step.kind == "expect":
-            return self._expect(step, recorder)
+            return self._expect(step, recorder, session)
+        if step.kind == "answer":
+            return self._answer(step, recorder)
         if step.kind == "walk":
             return self._walk(step, session)
         if step.kind == "task":
@@ -384,12 +396,18 @@ class TrialRunner:
         self._sleep(a["seconds"])
         return True, ""
 
-    def _expect(self, step: Step, recorder: Recorder) -> tuple[bool, str]:
+    def _expect(self, step: Step, recorder: Recorder,
+                session: ConsoleSession | None = None) -> tuple[bool, str]:
         a = step.args
         lines = [text for text, _ in self.said[self._expect_from:]]
         since = "the start" if not self._last_expect else f"step {self._last_expect}"
         self._expect_from = len(self.said)
         self._last_expect = step.number
+        heard_to_end = ""
+        if a.get("heard"):
+            ok, heard_to_end = self._heard(a["heard"], since, recorder, session)
+            if not ok:
+                return False, heard_to_end
         heard = ""
         if a["said"]:
             match = next((line for line in lines
@@ -399,7 +417,7 @@ class TrialRunner:
                     "; nothing was said"
                 want = " or ".join(f'"{s}"' for s in a["said"])
                 return False, f"expected {want} to be said since {since}{last}"
-            heard = f'heard "{match}"'
+            heard = f'said "{match}"'
         for line in lines:
             bad = next((s for s in a["not_said"] if _norm(s) in _norm(line)), None)
             if bad is not None:
@@ -409,7 +427,56 @@ class TrialRunner:
             n = recorder.count("collision")
             if n > a["collisions"]:
                 return False, f"expected at most {a['collisions']} collisions, there were {n}"
-        return True, heard
+        return True, "; ".join(d for d in (heard_to_end, heard) if d)
+
+    def _heard(self, phrases: list[str], since: str, recorder: Recorder,
+               session: ConsoleSession | None) -> tuple[bool, str]:
+        """Whether one of ``phrases`` was spoken to its end since the last expect: the
+        speech still queued is let finish first (up to the default wait)."""
+        speaker = session.announcer.speaker if session is not None else None
+        if speaker is not None:
+            speaker.wait_idle(DEFAULT_WAIT_S)
+        events = list(recorder.events[self._heard_from:])
+        self._heard_from += len(events)
+
+        def has(e: Event) -> bool:
+            return any(_norm(s) in _norm(str(e.fields.get("text", ""))) for s in phrases)
+
+        done = next((e for e in events if e.type == "speech_end" and has(e)
+                     and e.fields.get("completed") is True), None)
+        if done is not None:
+            return True, f'heard to the end "{done.fields.get("text")}"'
+        want = " or ".join(f'"{s}"' for s in phrases)
+        cut = next((e for e in events if e.type == "speech_end" and has(e)), None)
+        dropped = next((e for e in events if e.type == "speech_dropped" and has(e)), None)
+        said = next((line for line, _ in self.said if any(_norm(s) in _norm(line)
+                                                            for s in phrases)), None)
+        if cut is not None:
+            what = f'"{cut.fields.get("text")}" was cut off before its end'
+        elif dropped is not None:
+            what = (f'"{dropped.fields.get("text")}" was never spoken (dropped: '
+                    f'{dropped.fields.get("reason")})')
+        elif said is not None:
+            what = f'"{said}" was printed but never spoken'
+        else:
+            what = "nothing like it was said"
+        return False, f"expected {want} to be heard to the end since {since}; {what}"
+
+    def _answer(self, step: Step, recorder: Recorder) -> tuple[bool, str]:
+        """Record the participant's answer: the script's ``given`` one, or asked."""
+        a = step.args
+        answer = a["given"]
+        if answer is None:
+            if self._ask is None:
+                return False, ("no answer: the script gives none (given: ANSWER) and there is "
+                               "no terminal to ask the participant on")
+            answer = self._ask(a["question"]).strip()
+        right = None if a["correct"] is None else _norm(answer) == _norm(a["correct"])
+        recorder("answer", question=a["question"], answer=answer, correct=a["correct"],
+                 right=right)
+        verdict = "" if right is None else (", right" if right else
+                                            f", wrong: expected \"{a['correct']}\"")
+        return True, f'answer "{answer}"{verdict}'
 
     def _walk(self, step: Step, session: ConsoleSession) -> tuple[bool, str]:
         a = step.args

@@ -12,6 +12,8 @@ Steps (one mapping each, with exactly one of these keys)::
     - wait: {event: quiet}                    # until everything queued has been spoken
     - expect: {said: "door"}                  # said since the last expect (a list: any of)
     - expect: {not_said: "bump", collisions: 0}
+    - expect: {heard: "stairs"}               # spoken to its end (not cut off, not dropped)
+    - answer: {question: How many chairs?, correct: 4}   # the participant's answer, logged
     - walk: {forward: 1.0, turn: 90}          # simulated scenes: turn (degrees left), then walk
     - task: {name: reach door, done_when: {near: door-1, within: 0.8}}
     - pause: 0.5                              # seconds
@@ -32,7 +34,7 @@ from app.errors import InputError
 from app.sources import resolve_path, source_kind
 from app.yamlfile import read_yaml, short
 
-STEP_KINDS = ("key", "keys", "wait", "expect", "walk", "task", "pause")
+STEP_KINDS = ("key", "keys", "wait", "expect", "walk", "task", "pause", "answer")
 TOP_KEYS = ("name", "description", "participant", "scene", "cloud", "scanner", "source",
             "voice", "speech", "seed", "steps", "scans_may_fail")
 MAX_NUMBER = 1.0e6        # no number in a script means anything beyond this
@@ -65,7 +67,9 @@ class Step:
         kind: one of :data:`STEP_KINDS`.
         args: the checked arguments: ``keys`` (list of key names) for key and keys; ``event``,
             ``timeout``, ``text`` for wait; ``said`` (list, any of), ``not_said`` (list),
-            ``collisions`` (int or None) for expect; ``forward``, ``turn`` for walk;
+            ``heard`` (list, any of: spoken to the end), ``collisions`` (int or None) for
+            expect; ``question``, ``given`` (the scripted answer, or None: asked at the
+            terminal) and ``correct`` (or None) for answer; ``forward``, ``turn`` for walk;
             ``name``, ``near``, ``within``, ``said`` (list) for task; ``seconds`` for pause.
     """
 
@@ -87,6 +91,8 @@ class Step:
                 parts.append(" or ".join(f'"{s}"' for s in a["said"]))
             if a["not_said"]:
                 parts.append("not " + " or ".join(f'"{s}"' for s in a["not_said"]))
+            if a.get("heard"):
+                parts.append(" or ".join(f'"{s}"' for s in a["heard"]) + " heard to the end")
             if a["collisions"] is not None:
                 parts.append(f"at most {a['collisions']} collisions")
             return "expect " + ", ".join(parts)
@@ -106,6 +112,8 @@ class Step:
             if a["near"] is None:
                 return f"task {a['name']}"
             return f"task {a['name']} (within {metres(a['within'])} of {a['near']})"
+        if self.kind == "answer":
+            return f"answer \"{a['question']}\""
         return f"pause {_num(a['seconds'])} seconds"
 
 
@@ -263,9 +271,10 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
         text = check.texts(where, "text", m["text"])[0] if "text" in m else None
         args = {"event": event, "timeout": timeout, "text": text}
     elif kind == "expect":
-        m = check.mapping(where, "expect", value, ("said", "not_said", "collisions"))
+        m = check.mapping(where, "expect", value, ("said", "not_said", "heard", "collisions"))
         if not m:
-            raise check.fail(where, "expect is empty; expected said, not_said or collisions")
+            raise check.fail(where, "expect is empty; expected said, not_said, heard or "
+                                    "collisions")
         collisions = m.get("collisions")
         if collisions is not None:
             collisions = int(check.number(where, "collisions", collisions, low=0,
@@ -273,6 +282,7 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
         args = {"said": check.texts(where, "said", m["said"]) if "said" in m else [],
                 "not_said": check.texts(where, "not_said", m["not_said"])
                 if "not_said" in m else [],
+                "heard": check.texts(where, "heard", m["heard"]) if "heard" in m else [],
                 "collisions": collisions}
     elif kind == "walk":
         m = check.mapping(where, "walk", value, ("forward", "turn"))
@@ -309,6 +319,16 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
                     raise check.fail(where, "done_when near needs a simulated scene "
                                             "(scene: FILE)")
         args = {"name": name, "near": near, "within": within, "said": said}
+    elif kind == "answer":
+        m = check.mapping(where, "answer", value, ("question", "given", "correct"),
+                          ("question",))
+        for name in ("question", "given", "correct"):
+            if isinstance(m.get(name), list):
+                raise check.fail(where, f"{name} is {m[name]!r}; expected one phrase")
+        args = {"question": check.texts(where, "question", m["question"])[0],
+                "given": check.texts(where, "given", m["given"])[0] if "given" in m else None,
+                "correct": check.texts(where, "correct", m["correct"])[0]
+                if "correct" in m else None}
     else:
         seconds = value.get("seconds") if isinstance(value, Mapping) else value
         args = {"seconds": check.number(where, "pause", seconds, low=0.0)}
@@ -318,7 +338,11 @@ def _step(check: _Checker, number: int, total: int, raw: Any, config: Config,
 
 
 def _find_file(name: str, script_dir: Path) -> Path | None:
-    for candidate in (Path(name), resolve_path(name), script_dir / name,
+    """A relative name is resolved against the script's own folder first; then, for older
+    scripts, the working folder, the bundled scenes and the script's parent folder."""
+    if Path(name).is_absolute():
+        return Path(name) if Path(name).is_file() else None
+    for candidate in (script_dir / name, Path(name), resolve_path(name),
                       script_dir.parent / name):
         if candidate.is_file():
             return candidate

@@ -7,16 +7,20 @@ For each session (a row "whole session") and each task in it (a row per task):
 - success: the task's ``success``; for a session ``passed``, ``failed at step N``, ``task not
   done``, ``cut off`` (no ``session_end``), or ``ended: REASON`` for a live session;
 - keys pressed: ``key`` events;
-- listening: the sum of ``speech`` .. ``speech_end`` durations (each start paired with the
-  next end of the same text), and how many messages were spoken;
+- listening: the sum of what each message was heard for, ``speech_end.spoken_s`` (the
+  backend's own timing: 0 for text and none, the audio's length for record and WAV, the
+  process's run for espeak-ng and 0 when it could not play, BEGIN to END for speechd); in
+  logs without it, ``speech`` .. ``speech_end`` durations (each start paired with the next end
+  of the same text); and how many messages were spoken;
 - speech interrupted: ``speech_end`` with ``completed`` false;
 - warnings heard and how far ahead of the hazard they came: ``warning`` events and their
   ``distance`` (metres);
 - collisions and falls: ``collision`` events (``kind`` ``fall`` is a fall), in walking
-  sessions (a session with any ``walk`` or ``collision``).
+  sessions (a session with any ``walk`` or ``collision``);
+- answers: ``answer`` events (an answer step), and how many were right (``right`` true).
 
-Speech durations are what the backend took: with ``--speech text`` nothing is spoken and
-listening time is near zero; use ``espeak`` or ``record`` for real durations.
+Speech durations are what the backend reported: with ``--speech text`` nothing is voiced and
+listening time is zero; use ``espeak``, ``speechd`` or ``record`` for real durations.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ from app.trial.logs import LogEvent, SessionLog
 CSV_COLUMNS = ("log", "session", "participant", "trial", "source", "task", "success",
                "time_s", "keys", "listening_s", "messages_spoken", "speech_interrupted",
                "warnings", "warning_distance_min_m", "warning_distances_m", "walking",
-               "collisions", "falls", "walks", "end_reason")
+               "collisions", "falls", "walks", "end_reason", "answers", "answers_right")
 
 
 @dataclass
@@ -58,6 +62,8 @@ class Row:
     falls: int = 0
     walks: int = 0
     end_reason: str = ""
+    answers: int = 0
+    answers_right: int = 0
 
     @property
     def warning_distance_min_m(self) -> float | None:
@@ -87,7 +93,9 @@ def _speech_durations(events: list[LogEvent]) -> dict[int, float]:
             starts = open_starts.get(str(e.get("text", "")))
             if starts:
                 j = starts.popleft()
-                out[j] = max(0.0, e.t - events[j].t)
+                spoken = e.get("spoken_s")
+                out[j] = float(spoken) if isinstance(spoken, int | float) and not isinstance(
+                    spoken, bool) else max(0.0, e.t - events[j].t)
     return out
 
 
@@ -115,6 +123,9 @@ def _figures(row: Row, events: list[LogEvent], lo: int, hi: int,
                 row.collisions += 1
         elif e.type == "walk":
             row.walks += 1
+        elif e.type == "answer":
+            row.answers += 1
+            row.answers_right += e.get("right") is True
 
 
 def _session_result(s: SessionLog) -> str:
@@ -218,6 +229,8 @@ def row_line(row: Row) -> str:
         parts.append(_plural(row.collisions, "collision") + ", " + _plural(row.falls, "fall"))
     else:
         parts.append("not walking")
+    if row.answers:
+        parts.append(_plural(row.answers, "answer") + f", {row.answers_right} right")
     return ", ".join(parts)
 
 

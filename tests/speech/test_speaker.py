@@ -16,6 +16,7 @@ from app.speech.backends import (
     TextBackend,
     Utterance,
     WavBackend,
+    estimate_duration_s,
 )
 from app.speech.speaker import Speaker, SpeechEvent, make_backend, make_speaker
 from app.speech.voices import VoiceProfile
@@ -232,3 +233,45 @@ def test_record_backend_logs_times_and_interruptions(tmp_path):
     assert second.end is not None and second.end >= second.start
     lines = (tmp_path / "utterances.jsonl").read_text().splitlines()
     assert len(lines) == 2 and '"interrupted": true' in lines[0]
+
+
+def _ends(backend, *texts) -> list[SpeechEvent]:
+    events: list[SpeechEvent] = []
+    with Speaker(backend, VOICE, listener=events.append) as s:
+        for text in texts:
+            s.say(text, "info")
+        assert s.wait_idle(WAIT)
+    return [e for e in events if e.kind == "end"]
+
+
+def test_heard_time_is_the_backend_s_own_timing():
+    # text voices nothing: printed in full, heard for 0 seconds
+    (end,) = _ends(TextBackend(io.StringIO()), "No floor found")
+    assert end.completed is True and end.spoken_s == 0.0
+    # the record backend lasts as long as the words take to say, and says so
+    recorder = RecordBackend()
+    (end,) = _ends(recorder, "Step down")
+    assert end.completed is True
+    assert end.spoken_s == pytest.approx(estimate_duration_s("Step down", VOICE.rate))
+
+
+def _program(tmp_path, name: str, body: str) -> str:
+    path = tmp_path / name
+    path.write_text("#!/bin/sh\ncat > /dev/null\n" + body + "\n")
+    path.chmod(0o755)
+    return str(path)
+
+
+def test_espeak_that_cannot_open_the_sound_device_was_not_heard(tmp_path, caplog):
+    # espeak-ng exits 0 without a sound card, printing "error: ..." on stderr
+    mute = _program(tmp_path, "mute", 'echo "error: No such file or directory" >&2')
+    with caplog.at_level(logging.WARNING, logger="guidedog.speech"):
+        first, second = _ends(EspeakBackend(mute), "Step down", "Wall")
+    assert first.completed is False and first.spoken_s == 0.0
+    assert second.completed is False and second.spoken_s == 0.0
+    notes = [r.getMessage() for r in caplog.records if "could not play" in r.getMessage()]
+    assert len(notes) == 1 and "No such file or directory" in notes[0]
+    # ALSA's own chatter without espeak's error line is not a failure; the run is the timing
+    talks = _program(tmp_path, "talks", 'echo "ALSA lib pcm.c: warning" >&2; sleep 0.3')
+    (end,) = _ends(EspeakBackend(talks), "Step down")
+    assert end.completed is True and end.spoken_s >= 0.3
