@@ -420,3 +420,20 @@ def test_summary_of_a_log_with_a_few_bad_lines_notes_them_briefly(tmp_path, caps
     assert main(["trial", "--summary", str(f)]) == 0
     err = capsys.readouterr().err.splitlines()
     assert len(err) <= 7 and "more lines that are not events" in err[-1]
+
+
+def test_espeak_to_wav_removes_its_temporary_folder(tmp_path, monkeypatch) -> None:
+    import tempfile
+
+    from app.speech.backends import WavBackend
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    backend = WavBackend(None)
+    assert backend.out_dir is not None and backend.out_dir.parent == tmp_path
+    (backend.out_dir / "0001-info-x.wav").write_bytes(b"RIFF")
+    backend.close()
+    assert list(tmp_path.iterdir()) == []
+    given = tmp_path / "keep"
+    given.mkdir()
+    WavBackend(given).close()
+    assert given.is_dir()                        # a folder that was given is kept

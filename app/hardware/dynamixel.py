@@ -133,7 +133,7 @@ class _PortHandler(PortHandler):
 
     def setPacketTimeout(self, packet_length: int) -> None:
         super().setPacketTimeout(packet_length)
-        self.packet_timeout = max(self.packet_timeout, self.min_timeout_ms)
+        self.packet_timeout: float = max(self.packet_timeout, self.min_timeout_ms)
 
 
 class Ex106(Servo):
@@ -204,11 +204,25 @@ class Ex106(Servo):
                                         f"{self.timeout_s:g} s")
                 raise ProtocolError(f"{self._who}: corrupt status packets for {what}")
 
-    def _read(self, address: int, length: int, what: str) -> list[int]:
-        data = self._call(what, self._ph.readTxRx, address, length)
-        if not isinstance(data, list) or len(data) != length:
-            raise ProtocolError(f"{self._who}: {what} returned {data!r}")
-        return data
+    def _read(self, address: int, length: int, what: str,
+              plausible: Callable[[list[int]], bool] | None = None) -> list[int]:
+        """Read ``length`` bytes; a reply of another length, or one ``plausible`` refuses (a
+        stale or forged status packet), is asked again until the timeout.
+
+        The SDK drops what was queued before the request and replies from another id.
+        """
+        deadline = time.monotonic() + self.timeout_s
+        refused = 0
+        while True:
+            data = self._call(what, self._ph.readTxRx, address, length)
+            if isinstance(data, list) and len(data) == length and (
+                    plausible is None or plausible(data)):
+                return data
+            refused += 1
+            if time.monotonic() > deadline:
+                raise ProtocolError(f"{self._who}: {refused} replies to {what} refused (the "
+                                    f"last: {str(data)[:40]}); expected {length} plausible "
+                                    "bytes")
 
     def _read2(self, address: int, what: str) -> int:
         lo, hi = self._read(address, 2, what)
@@ -303,7 +317,9 @@ class Ex106(Servo):
     def read_position(self) -> TimedPosition:
         """Present Position, stamped at the middle of the round trip."""
         t0 = time.monotonic() * 1000.0
-        pos = self._read2(dxl.PRESENT_POSITION, "present position")
+        lo, hi = self._read(dxl.PRESENT_POSITION, 2, "present position",
+                            plausible=lambda d: d[0] | (d[1] << 8) <= 4095)
+        pos = lo | (hi << 8)
         t1 = time.monotonic() * 1000.0
         return TimedPosition((t0 + t1) / 2.0, pos, t1 - t0)
 

@@ -25,6 +25,7 @@ import time
 import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,10 @@ from app.scan.lines import ScanLines, beam_times_ms, interpolate_phi
 from app.signals import terminations_raise
 
 ProgressCallback = Callable[[float], None]
+
+#: Implausible position replies in a row (stale or forged status packets) before the sweep
+#: is refused.
+MAX_IMPLAUSIBLE = 20
 
 #: The fractions of the sweep at which the progress callback is called.
 PROGRESS_MARKS = (0.25, 0.5, 0.75)
@@ -86,6 +91,7 @@ class _Poller:
         self.goal_host_ms: float | None = None
         self.start_pos, self.end = start, end
         self.tolerance = tolerance
+        self.margin = 3 * tolerance + 20        # units beyond the sweep a read may be
         self.interval_s = interval_s
         self.stall_s = stall_s
         self.reads: list[TimedPosition] = []
@@ -115,8 +121,17 @@ class _Poller:
                 self.reads.append(first)
                 self.reads.append(TimedPosition(sent, first.position, 0.0))
                 self.goal_host_ms = host_ms()
+            self._check(first, first.position)
+            accepted, refused = first.position, 0
             while not self._stop.is_set():
                 tp = self.servo.read_position()
+                if not self._plausible(tp.position, accepted):
+                    # a stale or forged status packet: asked again, never made a point
+                    refused += 1
+                    if refused > MAX_IMPLAUSIBLE:
+                        self._check(tp, accepted)
+                    continue
+                accepted, refused = tp.position, 0
                 with self._lock:
                     self.reads.append(tp)
                     if self.arrived_host_ms is None and abs(tp.position - self.end) \
@@ -131,6 +146,19 @@ class _Poller:
                 self._stop.wait(self.interval_s)
         except BaseException as exc:
             self.error = exc
+
+    def _plausible(self, position: int, accepted: int) -> bool:
+        """A position the servo can be at: within the sweep (and its margin) and not behind
+        the last one accepted (the servo turns one way only)."""
+        lo, hi = self.start_pos - self.margin, self.end + self.margin
+        return lo <= position <= hi and position >= accepted - self.tolerance
+
+    def _check(self, tp: TimedPosition, accepted: int) -> None:
+        if not self._plausible(tp.position, accepted):
+            raise ProtocolError(
+                f"servo: position {tp.position} is implausible ({MAX_IMPLAUSIBLE} replies in a "
+                f"row outside {self.start_pos - self.margin}..{self.end + self.margin} or "
+                f"behind {accepted}); stale or forged status packets, no cloud made")
 
     def raise_if_failed(self) -> None:
         if self.error is not None:
@@ -399,9 +427,9 @@ class HardwareScanner:
 
 
 def sweep_once(config: Config, progress: ProgressCallback | None = None,
-               **kwargs: object) -> ScanLines:
+               **kwargs: Any) -> ScanLines:
     """Open the configured devices, sweep once, switch the torque off and close them."""
-    scanner = HardwareScanner(config, **kwargs)  # type: ignore[arg-type]
+    scanner = HardwareScanner(config, **kwargs)
     try:
         return scanner.sweep(progress)
     finally:

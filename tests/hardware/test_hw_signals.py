@@ -115,3 +115,35 @@ def test_devices_refuses_a_probe_timeout_that_is_not_seconds(value: str, capsys)
 def test_emulate_refuses_numbers_that_mean_nothing(flags: list[str], capsys) -> None:
     assert main(["emulate", *flags]) == 2
     assert len(capsys.readouterr().err.splitlines()) == 1
+
+
+def test_forged_position_replies_are_never_made_points(make_rig, tmp_path: Path,
+                                                       capsys) -> None:
+    """50 forged "position 0" status packets mid-sweep: refused, and the scan with them."""
+    rig = make_rig(faults=["servo-forged"], fault_delay_s=2.0)
+    out = tmp_path / "room.npy"
+    rc = main(["scan", "--laser", rig.laser_path, "--servo", rig.servo_path,
+               "--out", str(out)])
+    line = [x for x in capsys.readouterr().err.splitlines() if x.startswith("guidedog:")]
+    assert rig.servo.forged > 0                    # the fault struck mid-sweep
+    assert rc == 3 and len(line) == 1 and "forged" in line[0]
+    assert list(tmp_path.iterdir()) == []
+    assert not rig.servo.torque_enabled
+
+
+def test_a_stale_position_behind_the_sweep_is_asked_again(config) -> None:
+    from app.hardware.dynamixel import TimedPosition
+    from app.hardware.sweep import _Poller
+
+    class Replies:
+        def __init__(self, positions: list[int]) -> None:
+            self.positions = positions
+
+        def read_position(self) -> TimedPosition:
+            return TimedPosition(0.0, self.positions.pop(0), 1.0)
+
+    poller = _Poller(Replies([]), 579, 3517, 3, 0.01, 1.0, 100)   # type: ignore[arg-type]
+    assert poller._plausible(600, 590)
+    assert not poller._plausible(0, 590)          # forged: outside the sweep
+    assert not poller._plausible(580, 900)        # stale: behind the servo
+    assert not poller._plausible(4000, 900)

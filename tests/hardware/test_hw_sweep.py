@@ -66,6 +66,7 @@ EXPECTED = {
     "servo-overload": ServoOverload,
     "servo-stall": DeviceTimeout,
     "servo-vanish": DeviceUnavailable,
+    "servo-forged": ProtocolError,          # refused, never made points
 }
 
 

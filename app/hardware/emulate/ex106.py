@@ -19,6 +19,7 @@ from app.hardware.emulate.faults import FaultPlan
 from app.hardware.emulate.pty import PtyDevice
 
 _HISTORY = 512
+FORGED_REPLIES = 50      # forged status packets the servo-forged fault sends
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,7 @@ class Ex106Emulator(PtyDevice):
         self.alarm = 0
         self._registered: tuple[int, bytes] | None = None
         self.packets: list[dxl.Packet] = []
+        self.forged = 0
 
     def _factory_reset(self, position: int) -> None:
         for addr, (size, value) in dxl.FACTORY_TABLE.items():
@@ -156,6 +158,15 @@ class Ex106Emulator(PtyDevice):
                 self._new_segment()
         return False
 
+    def _forge(self, pkt: dxl.Packet) -> bool:
+        """Whether a forged "position 0" goes before this answer (the servo-forged fault)."""
+        if pkt.code != dxl.INST_READ or list(pkt.params) != [dxl.PRESENT_POSITION, 2] or \
+                self.forged >= FORGED_REPLIES or \
+                not self.faults.active("servo-forged", self.clock.now_ms()):
+            return False
+        self.forged += 1
+        return True
+
     def tick(self) -> float:
         """Check the fault plan even when no packet comes."""
         with self._lock:
@@ -173,6 +184,8 @@ class Ex106Emulator(PtyDevice):
                 self.packets.append(pkt)
                 del self.packets[:-64]
                 reply = self.handle(pkt)
+                if reply and self._forge(pkt):
+                    self.send(dxl.packet(self.table[dxl.ID], 0, b"\x00\x00"))
                 if reply:
                     self.send(reply)
 

@@ -14,6 +14,8 @@ FAULTS: dict[str, str] = {
     "servo-overload": "the servo reports overload and its torque shuts down",
     "servo-stall": "the servo stops answering (the port stays open)",
     "servo-vanish": "the servo goes away (its pseudo-terminal closes)",
+    "servo-forged": "the servo's next 50 answers to a position read each come after a forged "
+                    "status packet saying position 0",
 }
 
 
