@@ -18,6 +18,7 @@ run: install
 
 test: install
 	$(PY) -m ruff check app tests
+	$(PY) -m mypy app
 	$(PY) -m pytest
 
 lint: install

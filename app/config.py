@@ -338,7 +338,7 @@ def _build(cls: type, data: Any, path: str, origin_of: Any) -> Any:
             raise ConfigError(f"{origin}: {key}: missing; every key must be set "
                               f"(see {DEFAULT_CONFIG.name})")
         tp = hints[f.name]
-        if dataclasses.is_dataclass(tp):
+        if isinstance(tp, type) and dataclasses.is_dataclass(tp):
             kwargs[f.name] = _build(tp, data[f.name], key, origin_of)
             continue
         value = _coerce(data[f.name], tp, f"{origin_of(key)}: {key}")

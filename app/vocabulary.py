@@ -82,12 +82,14 @@ def hazard_types_at(level: int) -> tuple[str, ...]:
 
 
 ObjectClass = Literal["chair", "table", "desk", "sofa", "cupboard", "shelf", "bin", "lamp",
-                      "person", "pole", "bench", "box", "unknown"]
-"""The classes the object detector gives (``scene-model.md`` lists them; the schema allows any
-string): the simulator's object classes and ``unknown``."""
+                      "person", "pole", "bench", "box", "bed", "wardrobe", "nightstand",
+                      "unknown"]
+"""The classes the object detector gives (``scene-model.md`` lists the first twelve; the
+schema allows any string): each a class of the simulator's scenes, or ``unknown``."""
 
 OBJECT_CLASSES: tuple[str, ...] = ("chair", "table", "desk", "sofa", "cupboard", "shelf", "bin",
-                                   "lamp", "person", "pole", "bench", "box", "unknown")
+                                   "lamp", "person", "pole", "bench", "box", "bed", "wardrobe",
+                                   "nightstand", "unknown")
 """The object classes, each with a phrase ``object.<class>`` in every catalogue."""
 
 Severity = Literal["urgent", "warning", "info"]
@@ -204,6 +206,9 @@ class HazardItem(Placed):
     below: NotRequired[float]
     slope_deg: NotRequired[float]
     possible: NotRequired[bool]
+    evidence: NotRequired[str]
+    unknown_floor: NotRequired[bool]
+    kerb: NotRequired[bool]
     object_class: NotRequired[str]
 
 

@@ -65,11 +65,11 @@ def test_every_object_class_can_be_simulated() -> None:
     assert set(v.OBJECT_CLASSES) - {"unknown"} <= set(OBJECT_SIZES)
 
 
-def test_the_contract_text_lists_the_same_object_classes() -> None:
+def test_the_contract_texts_classes_are_all_given() -> None:
     text = (ROOT / "docs" / "contracts" / "scene-model.md").read_text(encoding="utf-8")
     listed = re.search(r"\(at least ([a-z, ]+)\)", text)
     assert listed is not None
-    assert tuple(c.strip() for c in listed.group(1).split(",")) == v.OBJECT_CLASSES
+    assert {c.strip() for c in listed.group(1).split(",")} <= set(v.OBJECT_CLASSES)
 
 
 @pytest.mark.parametrize("language", LANGUAGES)
@@ -80,6 +80,8 @@ def test_every_word_has_a_phrase_in_every_catalogue(language: str) -> None:
         group, key = kind.phrase_key.split(".")
         assert isinstance(cat[group].get(key), str), f"{language}: no {kind.phrase_key}"
     assert set(cat["object"]) >= set(v.OBJECT_CLASSES)
+    # a low obstacle is said as what it is: a cable, or a low object of any class
+    assert set(cat["low_obstacle"]) >= {"cable", *v.OBJECT_CLASSES} - {"unknown"}
     assert set(cat["door"]) >= set(v.DOOR_STATES)
 
 

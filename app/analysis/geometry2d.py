@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from app.vocabulary import Placed
+
 
 def bearing_deg(x: float, y: float) -> float:
     """Angle from ahead (+x) to ``(x, y)``, positive to the left, in (-180, 180]."""
@@ -59,7 +61,7 @@ def point_in_polygon(p: np.ndarray, poly: np.ndarray) -> bool:
     return bool(points_in_polygon(np.asarray(p)[None, :], poly)[0])
 
 
-def placed(point: np.ndarray) -> dict[str, float]:
+def placed(point: np.ndarray) -> Placed:
     """``distance`` and ``bearing_deg`` of a user-frame floor point, rounded for the model."""
     b = round(bearing_deg(float(point[0]), float(point[1])), 1) + 0.0
     return {"distance": round(float(np.hypot(point[0], point[1])), 3),

@@ -8,6 +8,7 @@ from itertools import pairwise
 import numpy as np
 
 from app.analysis.geometry2d import nearest_on_segment, placed
+from app.vocabulary import WallItem
 
 MIN_WALL_LENGTH_M = 0.8      # a vertical plane shorter than this along the floor is no wall
 MIN_WALL_TOP_M = 2.0         # ... nor one whose points stay below this height (outdoors)
@@ -150,17 +151,15 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
     return walls
 
 
-def wall_items(walls: list[WallSegment]) -> list[dict]:
+def wall_items(walls: list[WallSegment]) -> list[WallItem]:
     """The ``walls`` entries of the scene model (in the segments' order, nearest first):
     ``walls[k]`` has the id ``wall-{k + 1}``."""
-    items = []
-    for w in walls:
+    items: list[WallItem] = []
+    for k, w in enumerate(walls, 1):
         a, b = w.start, w.end
         near = nearest_on_segment(a, b)
         items.append({"start": [round(float(a[0]), 3), round(float(a[1]), 3)],
                       "end": [round(float(b[0]), 3), round(float(b[1]), 3)],
                       "length": round(float(np.hypot(*(b - a))), 3),
-                      "plane": f"plane-{w.plane + 1}", **placed(near)})
-    for k, it in enumerate(items, 1):
-        it["id"] = f"wall-{k}"
+                      "plane": f"plane-{w.plane + 1}", **placed(near), "id": f"wall-{k}"})
     return items

@@ -52,6 +52,7 @@ def run(config: Config, args: argparse.Namespace) -> int:
     with outputs.writing() as temp:     # the cloud and its labels, or neither
         write_cloud(temp["--out"], cloud.points)
         if args.labels:
+            assert cloud.labels is not None             # a simulated scan labels every point
             try:
                 np.save(temp["--labels"], cloud.labels.astype("U16"), allow_pickle=False)
             except OSError as exc:

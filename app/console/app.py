@@ -17,6 +17,7 @@ import threading
 from collections.abc import Callable
 
 from prompt_toolkit.application import Application
+from prompt_toolkit.formatted_text import StyleAndTextTuples
 from prompt_toolkit.input import Input
 from prompt_toolkit.key_binding import KeyBindings, KeyPressEvent
 from prompt_toolkit.key_binding.key_processor import KeyPress
@@ -92,7 +93,7 @@ class ConsoleApp:
             erase_when_done=True, input=input, output=output)
         self.application.ttimeoutlen = 0.05  # a lone Escape acts at once
 
-    def _prompt(self) -> list[tuple[str, str]]:
+    def _prompt(self) -> StyleAndTextTuples:
         return [("", self.session.prompt()), ("[SetCursorPosition]", "")]
 
     def _bindings(self) -> KeyBindings:
@@ -144,7 +145,8 @@ class ConsoleApp:
                 loop.call_soon_threadsafe(fn)
 
     def _exit(self) -> None:
-        if self.application.is_running and not self.application.future.done():
+        future = self.application.future
+        if self.application.is_running and future is not None and not future.done():
             self.application.exit()
 
     def _pre_run(self) -> None:

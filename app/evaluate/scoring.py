@@ -36,13 +36,14 @@ Matching rules (also printed by ``guidedog evaluate --help``):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from app.analysis.geometry2d import nearest_in_polygon
 from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
-from app.vocabulary import FAMILY
+from app.vocabulary import FAMILY, HazardItem, WallItem
 
 HAZARD_RANGE_M = 6.0
 # a true class and the found classes that also count as right
@@ -61,7 +62,7 @@ def _dist_to_poly(p: np.ndarray, poly: list[list[float]]) -> float:
     return float(np.hypot(*(nearest_in_polygon(arr - p))))
 
 
-def _line_fit(found: dict[str, Any], true: dict[str, Any], cover: bool = True) -> bool:
+def _line_fit(found: Mapping[str, Any], true: Mapping[str, Any], cover: bool = True) -> bool:
     a, b = np.asarray(true["start"]), np.asarray(true["end"])
     u = (b - a) / np.linalg.norm(b - a)
     n = np.array([-u[1], u[0]])
@@ -79,7 +80,7 @@ def _line_fit(found: dict[str, Any], true: dict[str, Any], cover: bool = True) -
     return overlap >= 0.5 * length
 
 
-def score_walls(found: list[dict], true: list[dict]) -> dict[str, Any]:
+def score_walls(found: list[WallItem], true: list[dict]) -> dict[str, Any]:
     targets = [{"id": w["id"], **w["visible"]} for w in true
                if "visible" in w and w["visible"]["length"] >= 1.0]
     hit = [any(_line_fit(f, t) for f in found) for t in targets]
@@ -124,7 +125,8 @@ def score_openings(found: list[dict], true: list[dict], with_state: bool) -> dic
     return out
 
 
-def score_hazards(found: list[dict], true: list[dict], objects: list[dict]) -> dict[str, Any]:
+def score_hazards(found: list[HazardItem], true: list[dict],
+                  objects: list[dict]) -> dict[str, Any]:
     targets = [t for t in true if t["distance"] <= HAZARD_RANGE_M and t.get("seen", True)]
     unseen = [t["id"] for t in true if t["distance"] <= HAZARD_RANGE_M
               and not t.get("seen", True)]
@@ -238,7 +240,7 @@ def score_grid(model: dict[str, Any], true_cells: np.ndarray, spec: GridSpec) ->
 
 def score(model: dict[str, Any], truth: dict[str, Any], spec: GridSpec) -> dict[str, Any]:
     """Every figure for one scene."""
-    floor = {"height_error_m": None, "normal_error_deg": None}
+    floor: dict[str, float | None] = {"height_error_m": None, "normal_error_deg": None}
     if model["floor"] is not None:
         floor["height_error_m"] = round(abs(model["sensor_height"] - truth["sensor_height"]), 4)
         n = np.asarray(model["floor"]["normal_sensor"])

@@ -95,7 +95,8 @@ class HapticField:
         span = max(1e-6, self.cfg.range_m - self.contact_m)
         return float(np.clip((self.cfg.range_m - d) / span, 0.0, 1.0))
 
-    def reach_m(self, x: float, y: float, directions_deg: Sequence[float]) -> np.ndarray:
+    def reach_m(self, x: float, y: float,
+                directions_deg: Sequence[float] | np.ndarray) -> np.ndarray:
         """How far the floor is free of obstacles and hazards along each direction, up to
         ``range_m`` (cells off the map count as free: unknown is not a wall)."""
         res = self.map.resolution

@@ -261,7 +261,7 @@ def split_replies(data: bytes) -> tuple[list[Reply], bytes]:
     Raises:
         ProtocolError: a complete reply that does not parse.
     """
-    replies = []
+    replies: list[Reply] = []
     while True:
         end = data.find(b"\n\n")
         if end < 0:

@@ -55,6 +55,9 @@ low_obstacle:
   pole: Low post
   bench: Low bench
   box: Low box
+  bed: Low bed
+  wardrobe: Low wardrobe
+  nightstand: Low night stand
 stair_count: {one: "{n} step", other: "{n} steps"}
 height: "{distance} high"
 depth: "{distance} deep"
@@ -74,6 +77,9 @@ object:
   pole: Pole
   bench: Bench
   box: Box
+  bed: Bed
+  wardrobe: Wardrobe
+  nightstand: Night stand
   unknown: Object
 
 # Structure.

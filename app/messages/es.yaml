@@ -46,6 +46,9 @@ low_obstacle:
   pole: Poste bajo
   bench: Banco bajo
   box: Caja baja
+  bed: Cama baja
+  wardrobe: Armario bajo
+  nightstand: Mesita baja
 stair_count: {one: "{n} escalón", other: "{n} escalones"}
 height: "{distance} de alto"
 depth: "{distance} de profundidad"
@@ -64,6 +67,9 @@ object:
   pole: Poste
   bench: Banco
   box: Caja
+  bed: Cama
+  wardrobe: Armario
+  nightstand: Mesita de noche
   unknown: Objeto
 
 wall: Pared

@@ -46,6 +46,9 @@ low_obstacle:
   pole: Lav stolpe
   bench: Lav benk
   box: Lav eske
+  bed: Lav seng
+  wardrobe: Lavt skap
+  nightstand: Lavt nattbord
 stair_count: {one: "{n} trinn", other: "{n} trinn"}
 height: "{distance} høy"
 depth: "{distance} dyp"
@@ -64,6 +67,9 @@ object:
   pole: Stolpe
   bench: Benk
   box: Eske
+  bed: Seng
+  wardrobe: Klesskap
+  nightstand: Nattbord
   unknown: Gjenstand
 
 wall: Vegg

@@ -175,7 +175,8 @@ def object_parts(obj: SceneObject, index: int) -> Part:
 
 def _along(feature: FloorFeature, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, float]:
     """Distance along a region feature's direction from its upstream edge, and its length."""
-    x0, y0, x1, y1 = feature.region  # type: ignore[misc]
+    assert feature.region is not None           # a region feature: stairs down, step, ramp
+    x0, y0, x1, y1 = feature.region
     d = int(round(feature.direction)) % 360
     return {0: (x - x0, x1 - x0), 90: (y - y0, y1 - y0), 180: (x1 - x, x1 - x0),
             270: (y1 - y, y1 - y0)}[d]
@@ -219,8 +220,10 @@ def floor_parts(scene: Scene) -> list[Part]:
     bx0, by0, bx1, by1 = floor_bounds(scene)
     feats = [f for f in scene.floor if f.region is not None]
     xs, ys = {bx0, bx1}, {by0, by1}
+    f: FloorFeature | None
     for f in feats:
-        x0, y0, x1, y1 = f.region  # type: ignore[misc]
+        assert f.region is not None
+        x0, y0, x1, y1 = f.region
         xs.update((min(max(x0, bx0), bx1), min(max(x1, bx0), bx1)))
         ys.update((min(max(y0, by0), by1), min(max(y1, by0), by1)))
         if f.type == "stairs_down":
@@ -234,7 +237,8 @@ def floor_parts(scene: Scene) -> list[Part]:
     nx, ny = len(cx), len(cy)
     owner = np.full((nx, ny), -1, dtype=np.int64)
     for k, f in enumerate(feats):
-        x0, y0, x1, y1 = f.region  # type: ignore[misc]
+        assert f.region is not None
+        x0, y0, x1, y1 = f.region
         inside = ((cx[:, None] > x0) & (cx[:, None] < x1) & (cy[None, :] > y0)
                   & (cy[None, :] < y1))
         owner[inside] = k  # later features win (a ramp inside a kerb's drop-off)
@@ -299,7 +303,8 @@ def floor_parts(scene: Scene) -> list[Part]:
 
 def stairs_up_part(f: FloorFeature, index: int) -> Part:
     """A flight of stairs going up: one box per step, from the floor to its tread."""
-    sx, sy = f.start  # type: ignore[misc]
+    assert f.start is not None                  # the loader requires it for stairs up
+    sx, sy = f.start
     u = np.array([math.cos(math.radians(f.direction)), math.sin(math.radians(f.direction))])
     pieces = []
     for k in range(1, f.steps + 1):
@@ -312,7 +317,7 @@ def stairs_up_part(f: FloorFeature, index: int) -> Part:
 
 def cable_part(f: FloorFeature, index: int) -> Part:
     """A cable lying on the floor: a thin square bar from ``from`` to ``to``."""
-    a, b = np.array(f.from_), np.array(f.to)  # type: ignore[arg-type]
+    a, b = np.array(f.from_), np.array(f.to)
     mid = (a + b) / 2.0
     length = float(np.linalg.norm(b - a))
     yaw = math.degrees(math.atan2(*(b - a)[::-1]))
@@ -325,7 +330,8 @@ def cable_part(f: FloorFeature, index: int) -> Part:
 
 def wall_frame(scene: Scene, wall: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Start, unit direction, outward normal and length of wall ``wall`` (its inner face)."""
-    outline = scene.room.outline  # type: ignore[union-attr]
+    assert scene.room is not None               # only a scene with a room has walls
+    outline = scene.room.outline
     a = np.array(outline[wall], dtype=np.float64)
     b = np.array(outline[(wall + 1) % len(outline)], dtype=np.float64)
     length = float(np.linalg.norm(b - a))
@@ -348,7 +354,7 @@ def room_parts(scene: Scene) -> list[Part]:
         ext0 = t if u_prev[0] * u[1] - u_prev[1] * u[0] > 0 else 0.0
         ext1 = t if u[0] * u_next[1] - u[1] * u_next[0] > 0 else 0.0
         ops = sorted((o for o in scene.openings if o.wall == w), key=lambda o: o.at)
-        pieces = []
+        pieces: list[tuple[np.ndarray, np.ndarray]] = []
         cursor = -ext0
 
         def piece(s0: float, s1: float, z0: float, z1: float, a=a, u=u, out=out,

@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, NoReturn, overload
 
 from app.errors import SceneError
 from app.yamlfile import parse_yaml, read_yaml, short
@@ -158,7 +158,7 @@ class _Reader:
     def _key(self, key: str) -> str:
         return f"{self.where}.{key}" if self.where else key
 
-    def fail(self, message: str, key: str | None = None) -> None:
+    def fail(self, message: str, key: str | None = None) -> NoReturn:
         where = self._key(key) if key else (self.where or "(top)")
         raise SceneError(f"{self.path}: {where}: {message}")
 
@@ -170,7 +170,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a number", key)
-            return float(default)  # type: ignore[arg-type]
+            return float(default)
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int | float) or v != v:
             self.fail(f"{_show(v)} is not a number; expected a number", key)
@@ -188,7 +188,7 @@ class _Reader:
         if key not in self.data:
             if default is None:
                 self.fail("missing; expected a whole number", key)
-            return int(default)  # type: ignore[arg-type]
+            return int(default)
         v = self.data[key]
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
             self.fail(f"{_show(v)}: expected a whole number from {lo} to {hi}", key)
@@ -213,12 +213,25 @@ class _Reader:
             self.fail(f"{_show(v)}: expected true or false", key)
         return v
 
+    @overload
+    def vector(self, key: str, n: Literal[2], default: tuple[float, float] | None = None,
+               positive: bool = False) -> tuple[float, float]: ...
+
+    @overload
+    def vector(self, key: str, n: Literal[3],
+               default: tuple[float, float, float] | None = None,
+               positive: bool = False) -> tuple[float, float, float]: ...
+
+    @overload
+    def vector(self, key: str, n: int, default: tuple[float, ...] | None = None,
+               positive: bool = False) -> tuple[float, ...]: ...
+
     def vector(self, key: str, n: int, default: tuple[float, ...] | None = None,
                positive: bool = False) -> tuple[float, ...]:
         if key not in self.data:
             if default is None:
                 self.fail(f"missing; expected a list of {n} numbers", key)
-            return default  # type: ignore[return-value]
+            return default
         v = self.data[key]
         if not isinstance(v, list) or len(v) != n or not all(
                 isinstance(x, int | float) and not isinstance(x, bool)
@@ -309,16 +322,16 @@ def _opening(path: str, where: str, data: Any, room: Room | None) -> Opening:
     kind = r.text("type", choices=("door", "window"))
     if room is None:
         r.fail("an opening needs a room; expected a room: section")
-    n = len(room.outline)  # type: ignore[union-attr]
+    n = len(room.outline)
     wall = r.integer("wall", lo=0, hi=n - 1)
-    a, b = room.outline[wall], room.outline[(wall + 1) % n]  # type: ignore[union-attr]
+    a, b = room.outline[wall], room.outline[(wall + 1) % n]
     length = math.dist(a, b)
     width = r.number("width", 0.9 if kind == "door" else 1.2, positive=True)
     at = r.number("at")
     if at - width / 2 < 0 or at + width / 2 > length:
         r.fail(f"a {width} metre {kind} at {at} does not fit in wall {wall} of "
                f"{length:.2f} metres; expected width/2 <= at <= length - width/2", "at")
-    room_h = room.height  # type: ignore[union-attr]
+    room_h = room.height
     if kind == "door":
         height = r.number("height", 2.05, positive=True)
         if height > room_h:
@@ -367,7 +380,7 @@ def _feature(path: str, where: str, data: Any) -> FloorFeature:
         return FloorFeature(type=kind, region=region, direction=direction, steps=steps,
                             rise=rise, run=run)
     if kind == "stairs_up":
-        return FloorFeature(type=kind, start=r.vector("start", 2),  # type: ignore[arg-type]
+        return FloorFeature(type=kind, start=r.vector("start", 2),
                             width=r.number("width", 1.0, positive=True),
                             direction=r.number("direction", 0.0),
                             steps=r.integer("steps", 4, lo=1, hi=100),
@@ -388,7 +401,7 @@ def _feature(path: str, where: str, data: Any) -> FloorFeature:
     a, b = r.vector("from", 2), r.vector("to", 2)
     if math.dist(a, b) < 0.05:
         r.fail("the cable is shorter than 5 centimetres; expected from and to apart", "to")
-    return FloorFeature(type=kind, from_=a, to=b,  # type: ignore[arg-type]
+    return FloorFeature(type=kind, from_=a, to=b,
                         diameter=r.number("diameter", 0.015, lo=0.002, hi=0.2))
 
 
@@ -399,16 +412,16 @@ def _object(path: str, where: str, data: Any) -> SceneObject:
     size = r.vector("size", 3, OBJECT_SIZES[cls], positive=True)
     if r.has("height"):
         size = (size[0], size[1], r.number("height", positive=True))
-    return SceneObject(cls=cls, position=r.vector("position", 2),  # type: ignore[arg-type]
-                       size=size, yaw=r.number("yaw", 0.0),  # type: ignore[arg-type]
+    return SceneObject(cls=cls, position=r.vector("position", 2),
+                       size=size, yaw=r.number("yaw", 0.0),
                        elevation=r.number("elevation", 0.0, lo=0.0, hi=10.0))
 
 
 def _extra(path: str, where: str, data: Any) -> ExtraBox:
     r = _Reader(path, data, where, {"type", "center", "size", "yaw", "label"})
     r.text("type", "box", ("box",))
-    return ExtraBox(center=r.vector("center", 3),  # type: ignore[arg-type]
-                    size=r.vector("size", 3, positive=True),  # type: ignore[arg-type]
+    return ExtraBox(center=r.vector("center", 3),
+                    size=r.vector("size", 3, positive=True),
                     yaw=r.number("yaw", 0.0), label=r.text("label", "unknown"))
 
 
@@ -422,10 +435,10 @@ def parse_scene(data: Any, path: str) -> Scene:
                                    "openings", "floor", "objects", "extra"})
     s = _Reader(path, top.data.get("scanner", {}) or {}, "scanner",
                 {"position", "height", "yaw", "tilt"})
-    scanner = ScannerPose(position=s.vector("position", 2, (0.0, 0.0)),  # type: ignore[arg-type]
+    scanner = ScannerPose(position=s.vector("position", 2, (0.0, 0.0)),
                           height=s.number("height", 0.75, lo=0.1, hi=5.0),
                           yaw=s.number("yaw", 0.0),
-                          tilt=s.vector("tilt", 2, (0.0, 0.0)))  # type: ignore[arg-type]
+                          tilt=s.vector("tilt", 2, (0.0, 0.0)))
     if any(abs(t) > 20 for t in scanner.tilt):
         s.fail(f"{list(scanner.tilt)}: expected pitch and roll within 20 degrees", "tilt")
     room = _room(path, top.data["room"]) if top.data.get("room") is not None else None

@@ -67,19 +67,20 @@ def _r(v: float) -> float:
 
 def _hazard_of(f: FloorFeature, frame: TruthFrame) -> dict[str, Any] | None:
     if f.type == "cable":
-        a, b = np.array(f.from_), np.array(f.to)  # type: ignore[arg-type]
+        a, b = np.array(f.from_), np.array(f.to)
         n = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a) * 0.05
         poly = np.array([a + n, b + n, b - n, a - n])
         kind, height = "low_obstacle", f.diameter
     elif f.type == "stairs_up":
-        s = np.array(f.start)  # type: ignore[arg-type]
+        s = np.array(f.start)
         u = np.array([math.cos(math.radians(f.direction)), math.sin(math.radians(f.direction))])
         v = np.array([-u[1], u[0]]) * f.width / 2
         end = s + u * f.steps * f.run
         poly = np.array([s - v, end - v, end + v, s + v])
         kind, height = "stairs_up", f.steps * f.rise
     else:
-        poly = _rect(f.region)  # type: ignore[arg-type]
+        assert f.region is not None                 # every other feature has a region
+        poly = _rect(f.region)
         if f.type == "stairs_down":
             kind, height = "stairs_down", -f.steps * f.rise
         elif f.type == "step":
@@ -128,7 +129,9 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
     frame = TruthFrame(pose.position, pose.yaw)
     hits, part = sim.ideal_hits()
     instance = sim.instances[part]
-    walls, doors, windows = [], [], []
+    walls: list[dict[str, Any]] = []
+    doors: list[dict[str, Any]] = []
+    windows: list[dict[str, Any]] = []
     if scene.room is not None:
         for w in range(len(scene.room.outline)):
             a, u, _, length = wall_frame(scene, w)
@@ -144,18 +147,18 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
                 item["visible"] = {"start": [_r(v) for v in va], "end": [_r(v) for v in vb],
                                    "length": _r(hi - lo)}
             walls.append(item)
-            for o in (o for o in scene.openings if o.wall == w):
-                c = frame.xy(a + u * o.at)
+            for op in (o for o in scene.openings if o.wall == w):
+                c = frame.xy(a + u * op.at)
                 item = {"wall": f"wall-{w + 1}", "center": [_r(c[0]), _r(c[1])],
-                        "width": o.width, **placed(c),
-                        "seen": _opening_seen(hits, a, u, o.at, o.width,
-                                              o.height if o.type == "door" else o.top)}
-                if o.type == "door":
-                    doors.append({**item, "id": f"door-{len(doors) + 1}", "state": o.state})
+                        "width": op.width, **placed(c),
+                        "seen": _opening_seen(hits, a, u, op.at, op.width,
+                                              op.height if op.type == "door" else op.top)}
+                if op.type == "door":
+                    doors.append({**item, "id": f"door-{len(doors) + 1}", "state": op.state})
                 else:
                     windows.append({**item, "id": f"window-{len(windows) + 1}",
-                                    "sill_height": o.sill})
-    hazards = []
+                                    "sill_height": op.sill})
+    hazards: list[dict[str, Any]] = []
     for f in scene.floor:
         h = _hazard_of(f, frame)
         if h is not None:
@@ -191,8 +194,8 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
             h["seen"] = True
         else:
             h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
-    for k, o in enumerate(objects):
-        o["seen"] = bool((instance == f"object-{k}").any())
+    for k, obj in enumerate(objects):
+        obj["seen"] = bool((instance == f"object-{k}").any())
     rot, _ = pose_matrix(pose)
     normal_sensor = rot.T @ np.array([0.0, 0.0, 1.0])
     return {"walls": walls, "doors": doors, "windows": windows, "hazards": hazards,

@@ -174,8 +174,9 @@ class SpeechQueue:
 
     @staticmethod
     def _holds(msg: Message) -> bool:
+        check = msg.still_true
         try:
-            return bool(msg.still_true())  # type: ignore[misc]
+            return check is None or bool(check())
         except Exception:  # a broken check must not stop speech
             log.exception("still_true of %r failed; dropping the message", msg.text)
             return False

@@ -128,8 +128,8 @@ def read_events(path: str | Path, note: Note) -> list[LogEvent]:
                          "JSON Lines session log (trial-log.md)")
     if skipped > MAX_NOTES:
         notes.append(f"{p}: {skipped - MAX_NOTES} more lines that are not events; skipped")
-    for line in notes:
-        note(line)
+    for text in notes:
+        note(text)
     return events
 
 

@@ -20,12 +20,6 @@ from app.understanding.hazards import finish_hazards
 from app.understanding.objects import detect_objects
 from app.understanding.openings import detect_openings
 
-detect_floor_hazards.timing_name = "floor_hazards"  # type: ignore[attr-defined]
-finish_hazards.timing_name = "hazards"  # type: ignore[attr-defined]
-detect_openings.timing_name = "openings"  # type: ignore[attr-defined]
-detect_objects.timing_name = "objects"  # type: ignore[attr-defined]
-detect_cables.timing_name = "cables"  # type: ignore[attr-defined]
-
 DETECTORS = (detect_floor_hazards, detect_openings, detect_objects, detect_cables,
              finish_hazards)
 

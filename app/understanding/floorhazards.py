@@ -18,7 +18,7 @@ from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
-from app.vocabulary import is_ahead
+from app.vocabulary import HazardType, is_ahead
 
 MIN_STEP_M = 0.045          # a level change smaller than this is no step
 RISE_RANGE = (0.08, 0.25)   # a stair riser
@@ -41,7 +41,7 @@ BEYOND_CELLS = 20           # ... and no floor seen this many cells beyond the e
 class FloorHazard:
     """A hazard found in the floor map, before ids and severity are given."""
 
-    type: str
+    type: HazardType
     cells: np.ndarray          # (K, 2) row, col
     height: float
     extra: dict
@@ -282,7 +282,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
 
 
-def _down_type(height: float) -> str:
+def _down_type(height: float) -> HazardType:
     """A step down up to MAX_STEP_UP_M deep, deeper a drop-off."""
     return "step_down" if abs(height) <= MAX_STEP_UP_M else "drop_off"
 

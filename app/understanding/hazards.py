@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -11,10 +11,20 @@ from app.analysis.grid import HAZARD
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.floorhazards import FloorHazard, outline
-from app.vocabulary import DANGER, DROPS, SEVERITY_RANK, URGENT_WITHIN_M, WARNING_WITHIN_M, is_ahead
+from app.vocabulary import (
+    DANGER,
+    DROPS,
+    SEVERITY_RANK,
+    URGENT_WITHIN_M,
+    WARNING_WITHIN_M,
+    HazardItem,
+    Severity,
+    is_ahead,
+)
 
 
-def severity(kind: str, distance: float, bearing_deg: float, evidence: bool = True) -> str:
+def severity(kind: str, distance: float, bearing_deg: float,
+             evidence: bool = True) -> Severity:
     """urgent / warning / info from the type's danger and how near and ahead it is.
 
     A drop, stairs down or a step down within 2 metres ahead is urgent; any other hazard
@@ -43,22 +53,24 @@ def severity(kind: str, distance: float, bearing_deg: float, evidence: bool = Tr
     return "info"
 
 
-def hazard_item(kind: str, poly: np.ndarray, height: float, extra: dict[str, Any]) -> dict:
-    """One ``hazards`` entry (without its id)."""
+def hazard_item(kind: str, poly: np.ndarray, height: float,
+                extra: dict[str, Any]) -> HazardItem:
+    """One ``hazards`` entry (without its id); ``extra`` holds the detector's further keys."""
     near = nearest_in_polygon(poly) if len(poly) else np.zeros(2)
     where = placed(near)
-    item = {"type": kind, "position": [round(float(near[0]), 3), round(float(near[1]), 3)],
-            "region": [[round(float(x), 3), round(float(y), 3)] for x, y in poly],
-            "height": round(float(height), 3), **where,
-            "severity": severity(kind, where["distance"], where["bearing_deg"],
-                                 evidence=extra.get("evidence") != "none")}
-    item.update(extra)
+    item: HazardItem = {
+        "type": kind, "position": [round(float(near[0]), 3), round(float(near[1]), 3)],
+        "region": [[round(float(x), 3), round(float(y), 3)] for x, y in poly],
+        "height": round(float(height), 3), **where,
+        "severity": severity(kind, where["distance"], where["bearing_deg"],
+                             evidence=extra.get("evidence") != "none")}
+    item.update(cast(HazardItem, extra))
     return item
 
 
 def finish_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     """Turn every detector's hazards into model items, nearest first, and mark their cells."""
-    items = []
+    items: list[HazardItem] = []
     cells = a.grid.cells
     for h in a.context.get("floor_hazards", []):
         items.append(hazard_item(h.type, outline(h, a), h.height, h.extra))

@@ -18,6 +18,7 @@ from app.analysis.geometry2d import nearest_in_polygon, placed
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.regions import components, grow
+from app.vocabulary import ObjectClass
 
 CELL_M = 0.05
 MIN_POINTS = 12
@@ -131,7 +132,7 @@ def _round(xy: np.ndarray) -> bool:
     return bool(np.sqrt(np.mean(resid ** 2)) < 0.012)
 
 
-def classify(s: Shape, planar: bool = False) -> tuple[str, float]:
+def classify(s: Shape, planar: bool = False) -> tuple[ObjectClass, float]:
     """A class and a confidence for a shape, by rules (first match wins).
 
     ``planar``: most of its returns lie on a detected plane (furniture's faces, not a body).
