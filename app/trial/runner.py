@@ -181,7 +181,7 @@ def trial_config(config: Config, script: TrialScript, *, speech: str | None = No
                  voice: str | None = None, seed: int | None = None) -> Config:
     """The configuration a trial runs with: the script's speech, voice and seed, unless the
     command line gave them (``speech``, ``voice``, ``seed``); text speech by default."""
-    backend = speech or script.speech or "text"
+    backend: Any = speech or script.speech or "text"     # a name both loaders have checked
     sp = dataclasses.replace(config.speech, backend=backend,
                              voice=voice or script.voice or config.speech.voice)
     out = dataclasses.replace(config, speech=sp)

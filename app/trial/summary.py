@@ -30,6 +30,7 @@ import io
 from collections import defaultdict, deque
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from app.trial.logs import LogEvent, SessionLog
 
@@ -160,7 +161,7 @@ def summarise(sessions: list[SessionLog]) -> list[Row]:
         info = start.data if start is not None else {}
         walking = any(e.type in ("walk", "collision") for e in ev)
         end = s.end
-        base = {"log": str(s.path), "session": s.session,
+        base: dict[str, Any] = {"log": str(s.path), "session": s.session,
                 "participant": str(info.get("participant") or ""),
                 "trial": str(info.get("trial") or ("live session" if start else "")),
                 "source": str(info.get("source") or "")}
