@@ -116,9 +116,8 @@ def _progress(config: Config, args: argparse.Namespace, k: int, n: int, what: st
             print(f"Evaluating {k} of {n}: {what}", file=sys.stderr)
         return
     step = max(1, n // 10)
-    if k == 1 or k % step == 0 or k == n:
-        done = k - 1 if k == 1 else k
-        print(f"Evaluated {done} of {n} scenes ({what}), {time.monotonic() - started:.0f} "
+    if k % step == 0 or k == n:
+        print(f"Evaluating scene {k} of {n} ({what}), {time.monotonic() - started:.0f} "
               "seconds so far", file=sys.stderr)
 
 

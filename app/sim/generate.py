@@ -341,13 +341,8 @@ def _along_wall(lay: _Layout) -> bool:
     """A wardrobe, a cupboard, shelves side by side or a sofa with a side table."""
     choice = lay.rng.random()
     if choice < 0.3:
-        size = (lay.u(0.8, 2.0), lay.u(0.55, 0.65), lay.u(1.8, min(2.3, lay.height - 0.1)))
-        at = _against_wall(lay, size[0], size[1])
-        if at is None:
-            return False
-        lay.add_object("wardrobe", at[:2], at[2], size)
-        lay.words.append("a wardrobe")
-        return True
+        return _one_against_wall(lay, "wardrobe", (
+            lay.u(0.8, 2.0), lay.u(0.55, 0.65), lay.u(1.8, min(2.3, lay.height - 0.1))))
     if choice < 0.6:
         n = int(lay.rng.integers(1, 4))
         each = lay.u(0.6, 1.0)
@@ -374,12 +369,16 @@ def _along_wall(lay: _Layout) -> bool:
         lay.add_object("table", (p[0], p[1]), yaw, (0.45, 0.45, lay.u(0.45, 0.6)))
         lay.words.append("a sofa with a side table")
         return True
-    size = (lay.u(0.6, 1.4), lay.u(0.4, 0.6), lay.u(0.8, 2.0))
+    return _one_against_wall(lay, "cupboard", (lay.u(0.6, 1.4), lay.u(0.4, 0.6),
+                                               lay.u(0.8, 2.0)))
+
+
+def _one_against_wall(lay: _Layout, cls: str, size: tuple[float, float, float]) -> bool:
     at = _against_wall(lay, size[0], size[1])
     if at is None:
         return False
-    lay.add_object("cupboard", at[:2], at[2], size)
-    lay.words.append("a cupboard")
+    lay.add_object(cls, at[:2], at[2], size)
+    lay.words.append(f"a {cls}")
     return True
 
 

@@ -196,22 +196,26 @@ class Simulator:
         """The sweep as a stream of blocks of lines, in sweep order.
 
         Args:
-            seed: seed of the range noise and the drop-outs.
+            seed: seed of the range noise and the drop-outs (and the profile's effects).
             block: lines a block.
-            noise: False for the exact ranges (ground truth), no drop-outs.
+            noise: False for the exact ranges (ground truth), no drop-outs, no effects.
         """
         g = self.geom
         rng = np.random.default_rng(seed)
         read_t, read_pos = self.servo_reads()
         n = self.line_count()
+        real = noise and self.effects != Effects()
         for start in range(0, n, block):
             stamps = np.arange(start, min(n, start + block)) * g.line_period_ms
             beam_t = beam_times_ms(stamps, g)
             true = self.true_phi(beam_t)
             origins, directions = beam_rays(true, g)
-            r, part = self.cast(origins, directions)
-            if noise:
-                r = self._noisy(r, rng)
+            if real:
+                r, part = self._real(origins, directions, beam_t / 1000.0, rng)
+            else:
+                r, part = self.cast(origins, directions)
+                if noise:
+                    r = self._noisy(r, rng)
             r[r >= g.max_range_m] = np.nan
             r[~np.isfinite(r)] = np.nan
             phi = _interp(beam_t, read_t, read_pos, g)
@@ -243,22 +247,6 @@ class Simulator:
         lost = prof.dropped(self.labels[part], cos_inc, e, random_dropout, rng)
         r[lost] = np.nan
         return r, part
-
-    def _spinning_real(self, seed: int, block: int) -> Iterator[ScanLines]:
-        """The sweep with the profile's effects (see :meth:`_real`)."""
-        g = self.geom
-        rng = np.random.default_rng(seed)
-        read_t, read_pos = self.servo_reads()
-        n = self.line_count()
-        for start in range(0, n, block):
-            stamps = np.arange(start, min(n, start + block)) * g.line_period_ms
-            beam_t = beam_times_ms(stamps, g)
-            origins, directions = beam_rays(self.true_phi(beam_t), g)
-            r, part = self._real(origins, directions, beam_t / 1000.0, rng)
-            r[~(r < g.max_range_m)] = np.nan
-            yield ScanLines(stamp_ms=stamps, ranges_m=r.astype(np.float32),
-                            phi_deg=_interp(beam_t, read_t, read_pos, g),
-                            labels=self.labels[part])
 
     def _pattern(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """A camera's or a multi-beam lidar's rays: origins, directions ``(L, B, 3)`` and
@@ -321,8 +309,6 @@ class Simulator:
         """The whole sweep's lines (the spinning scanner's profiles only)."""
         if self.profile.kind != "spinning":
             raise ValueError(f"profile {self.profile.name} has no scan lines")
-        if noise and self.effects != Effects():
-            return concat(list(self._spinning_real(seed, 20)))
         return concat(list(self.lines(seed=seed, noise=noise)))
 
     def scan(self, seed: int = 0, noise: bool = True) -> Cloud:
