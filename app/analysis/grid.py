@@ -113,32 +113,3 @@ def project(user_points: np.ndarray, cfg: AnalysisConfig) -> FloorGrid:
     cells[obstacle >= cfg.min_obstacle_points] = OBSTACLE
     return FloorGrid(spec, cells, floor, obstacle, below, low)
 
-
-def write_png(path: str, grid: FloorGrid, scale: int = 4) -> None:
-    """Write the map as a PNG for observers: obstacles black, walkable white, unknown grey,
-    hazards red, the scanner a blue cross, a one-metre scale bar in the lower left."""
-    import open3d as o3d
-
-    colours = np.zeros((256, 3), dtype=np.uint8)
-    colours[WALKABLE] = (255, 255, 255)
-    colours[OBSTACLE] = (0, 0, 0)
-    colours[UNKNOWN] = (150, 150, 150)
-    colours[HAZARD] = (220, 30, 30)
-    img = colours[grid.cells][::-1]                       # image row 0 is the highest y
-    img = np.repeat(np.repeat(img, scale, axis=0), scale, axis=1)
-    spec = grid.spec
-    h, w = img.shape[:2]
-    cx = int((0 - spec.origin[0]) / spec.resolution * scale)
-    cy = h - 1 - int((0 - spec.origin[1]) / spec.resolution * scale)
-    arm = 3 * scale
-    img[max(cy - 1, 0):cy + 2, max(cx - arm, 0):cx + arm + 1] = (30, 60, 230)
-    img[max(cy - arm, 0):cy + arm + 1, max(cx - 1, 0):cx + 2] = (30, 60, 230)
-    metre = int(round(scale / spec.resolution))
-    y0 = h - 4 * scale
-    img[y0:y0 + scale, 2 * scale:2 * scale + metre] = (30, 60, 230)
-    for x in (2 * scale, 2 * scale + metre - 1):
-        img[y0 - scale:y0 + 2 * scale, x:x + 1] = (30, 60, 230)
-    if not o3d.io.write_image(path, o3d.geometry.Image(np.ascontiguousarray(img))):
-        from app.errors import InputError
-
-        raise InputError(f"{path}: could not write the map image; expected a writable .png path")

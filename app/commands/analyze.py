@@ -72,7 +72,13 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                "--map map.png")
     add_source_argument(p)
     p.add_argument("--json", action="store_true", help="print the scene model as JSON")
-    p.add_argument("--map", metavar="FILE.png", help="write the floor map as a PNG picture")
+    p.add_argument("--map", metavar="FILE.png",
+                   help="write the floor map as a PNG picture for the people around the user: "
+                        "cropped to what was seen, the items labelled with their ids, the "
+                        "scanner, a legend")
+    p.add_argument("--route", metavar="ITEM",
+                   help="with --map: also draw the route guidance would take to ITEM (an id "
+                        "of the model, such as door-1)")
     p.add_argument("--out", metavar="MODEL.json", help="write the scene model to a file")
     p.add_argument("--fast", action="store_true",
                    help="stop once the floor and the map are known (the warning path)")
@@ -80,13 +86,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(config: Config, args: argparse.Namespace) -> int:
-    from app.analysis.grid import write_png
     from app.describe import summary_lines
     from app.sources import acquire, default_source
     from app.understanding import understand
 
     if args.map and not args.map.lower().endswith(".png"):
         raise InputError(f"--map {args.map}: expected a .png file name")
+    if args.route and not args.map:
+        raise InputError(f"--route {args.route}: goes with --map FILE.png")
     parse_vector(args.gravity, "--gravity")
     parse_vector(args.forward, "--forward")         # bad flags fail before the scan
     outputs = Outputs({"--out": args.out, "--map": args.map},
@@ -107,10 +114,33 @@ def run(config: Config, args: argparse.Namespace) -> int:
     sys.stdout.flush()
     with outputs.writing() as temp:     # both files or neither
         if args.map:
-            if result.grid is None:
+            if result.grid is None or not (model.get("grid") or {}).get("rows"):
                 raise InputError(f"--map {args.map}: no floor was found, so there is no map "
                                  "(the model was still printed; no file written)")
-            write_png(str(temp["--map"]), result.grid)
+            _write_map(temp["--map"], model, config, args)
         if args.out:
             write_text("--out", temp["--out"], text + "\n")
     return 0
+
+
+def _write_map(path: object, model: dict, config: Config, args: argparse.Namespace) -> None:
+    """The picture of ``--map``, with the route to ``--route`` when asked."""
+    from app.console.browse import all_items
+    from app.maps import write_map
+    from app.routes.plan import plan_route
+
+    route, label = None, "route"
+    if args.route:
+        item = next((it for it in all_items(model) if it.get("id") == args.route), None)
+        if item is None:
+            have = ", ".join(str(it.get("id")) for it in all_items(model)) or "nothing"
+            raise InputError(f"--route {args.route}: not an item of this scan; expected one "
+                             f"of: {have} (the model was still printed; no file written)")
+        planned = plan_route(model, item, config.routes)
+        if planned is None:
+            raise InputError(f"--route {args.route}: no way there was found on the map (the "
+                             "model was still printed; no file written)")
+        route, label = planned.waypoints, f"route to {args.route}"
+    name = str(model.get("source", {}).get("name") or args.source or "scan")
+    write_map(str(path), model, route=route, route_label=label,
+              title=f"{name}: what one scan saw")
