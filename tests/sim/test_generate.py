@@ -121,3 +121,12 @@ def test_generate_command_writes_loadable_files_the_same_each_time(tmp_path, cap
     assert main(["generate", "--profile", "nope", "--out", str(tmp_path / "c")]) == 2
     err = capsys.readouterr().err
     assert "--count 0" in err and "--profile nope" in err and "Traceback" not in err
+
+
+def test_a_profile_changes_only_the_scanner_height(docs):
+    for s in (1, 2, 3):
+        mounted = generate_scene(s, mount_height=1.7)
+        assert mounted["scanner"].pop("height") == pytest.approx(1.7, abs=0.31)  # under a ceiling
+        plain = dict(docs[s], scanner={k: v for k, v in docs[s]["scanner"].items()
+                                       if k != "height"})
+        assert scene_text(mounted) == scene_text(plain)
