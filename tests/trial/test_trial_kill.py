@@ -7,6 +7,7 @@ import random
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -26,21 +27,36 @@ def _launch(log: Path) -> subprocess.Popen[bytes]:
         stderr=subprocess.DEVNULL)
 
 
+def _kill_mid_session(proc: subprocess.Popen[bytes], log: Path, delay: float) -> None:
+    """SIGKILL ``proc`` ``delay`` seconds after its log got its first bytes (or at once when
+    it never gets them within a minute): a moment inside the session, however slow the
+    machine is to start it."""
+    end = time.monotonic() + 60.0
+    while (proc.poll() is None and time.monotonic() < end
+           and not (log.exists() and log.stat().st_size)):
+        time.sleep(0.01)
+    time.sleep(delay)
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+
+
 def test_sigkill_at_random_moments_leaves_every_complete_line_intact(tmp_path, capsys):
     rng = random.Random(8)
     logs: list[Path] = []
     for batch in range(RUNS // AT_ONCE):
-        procs = []
+        threads = []
         for k in range(AT_ONCE):
             log = tmp_path / f"run{batch * AT_ONCE + k:02d}.jsonl"
             logs.append(log)
-            # Start-up takes about 1.5 seconds, the trial about as long again.
-            procs.append((time.monotonic() + rng.uniform(1.0, 4.5), _launch(log)))
-        for deadline, proc in sorted(procs, key=lambda p: p[0]):
-            time.sleep(max(0.0, deadline - time.monotonic()))
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGKILL)
-            proc.wait(timeout=30)
+            # The trial runs about a second and a half once its log is open; some kills come
+            # a moment after the first line, some near the end, some after it ended.
+            threads.append(threading.Thread(target=_kill_mid_session,
+                                            args=(_launch(log), log, rng.uniform(0.0, 2.0))))
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
     cut_off = 0
     for log in logs:
         if not log.exists():
