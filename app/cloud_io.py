@@ -205,9 +205,14 @@ def _refuse_count(p: Path, what: str, expected: int, found: int, unit: str,
                          f"the file holds {found:,}; expected a complete cloud file")
 
 
-def _check_ply(p: Path, size: int) -> None:
+def _check_ply(p: Path, size: int) -> tuple[int, list[int]] | None:
     """The PLY header's element counts checked against the file's size (binary) or its
-    number of data lines (ASCII), before any point is read."""
+    number of data lines (ASCII), before any point is read.
+
+    Returns:
+        For an ASCII file whose first element is the vertex (no list property): the data's
+        offset and the columns of x, y and z, to be read by numpy; else None.
+    """
     with open(p, "rb") as fh:
         head = fh.read(_HEADER_BYTES)
     if not head.startswith(b"ply"):
@@ -215,6 +220,7 @@ def _check_ply(p: Path, size: int) -> None:
     offset = _header_end(p, head, b"end_header")
     fmt = ""
     elements: list[list] = []         # name, count, row bytes (None: has a list property)
+    names: list[str] = []             # the vertex element's properties
     for raw in head[:offset].decode("ascii", errors="replace").splitlines():
         words = raw.split()
         if words[:1] == ["format"] and len(words) >= 2:
@@ -230,6 +236,8 @@ def _check_ply(p: Path, size: int) -> None:
             elif len(words) == 3 and words[1] in _PLY_SIZES:
                 if elements[-1][2] is not None:
                     elements[-1][2] += _PLY_SIZES[words[1]]
+                if elements[-1][0] == "vertex":
+                    names.append(words[2])
             else:
                 raise CloudError(f"{p}: PLY header line {raw[:40]!r}; expected property TYPE "
                                  "NAME")
@@ -238,11 +246,16 @@ def _check_ply(p: Path, size: int) -> None:
         raise CloudError(f"{p}: a PLY header without a format or a vertex element; expected "
                          "format ascii/binary_little_endian/binary_big_endian and element "
                          "vertex N")
+    if not {"x", "y", "z"} <= set(names):
+        raise CloudError(f"{p}: its vertices have no x, y and z properties; expected a point "
+                         "cloud")
     _check_count(p, vertex[1])
     if fmt == "ascii":
         _refuse_count(p, f"{vertex[1]:,} vertices", sum(e[1] for e in elements),
                       _data_lines(p, offset, size), "lines")
-        return
+        if elements[0] is vertex and vertex[2] is not None:
+            return offset, [names.index(a) for a in "xyz"]
+        return None
     need, exact = 0, True
     for _, count, row in elements:
         if row is None:           # a list property (faces): its size is not in the header
@@ -253,11 +266,16 @@ def _check_ply(p: Path, size: int) -> None:
     if found < need or (exact and found > need + int(need * TRAILING_SLACK)):
         _refuse_count(p, f"{vertex[1]:,} vertices", need, found, "bytes of data",
                       int(need * TRAILING_SLACK))
+    return None
 
 
-def _check_pcd(p: Path, size: int, header: dict[str, str]) -> None:
+def _check_pcd(p: Path, size: int, header: dict[str, str]) -> tuple[int, list[int]] | None:
     """The PCD header's POINTS checked against WIDTH x HEIGHT and the data's size (binary,
-    binary_compressed) or line count (ascii)."""
+    binary_compressed) or line count (ascii).
+
+    Returns:
+        For ASCII data: its offset and the columns of x, y and z (numpy reads it); else None.
+    """
     fields = header.get("FIELDS", "").split()
     if "DATA" not in header or not {"x", "y", "z"} <= set(fields):
         raise CloudError(f"{p}: not a PCD point cloud with x y z fields; expected a PCD "
@@ -283,7 +301,9 @@ def _check_pcd(p: Path, size: int, header: dict[str, str]) -> None:
     row = sum(s * c for s, c in zip(sizes, counts, strict=True))
     if kind == "ascii":
         _refuse_count(p, f"{n:,} points", n, _data_lines(p, offset, size), "lines")
-    elif kind == "binary":
+        starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        return offset, [int(starts[fields.index(a)]) for a in "xyz"]
+    if kind == "binary":
         _refuse_count(p, f"{n:,} points", n * row, size - offset, "bytes of data",
                       int(n * row * TRAILING_SLACK))
     elif kind == "binary_compressed":
@@ -302,6 +322,18 @@ def _check_pcd(p: Path, size: int, header: dict[str, str]) -> None:
     else:
         raise CloudError(f"{p}: DATA {header['DATA'][:20]!r}; expected ascii, binary or "
                          "binary_compressed")
+    return None
+
+
+def _read_ascii(p: Path, offset: int, columns: list[int]) -> np.ndarray:
+    """ASCII data read by numpy: a value that is not a number is refused with its line."""
+    with open(p, "rb") as fh:
+        fh.seek(offset)
+        try:
+            return np.loadtxt(fh, dtype=np.float64, usecols=columns, ndmin=2)
+        except (ValueError, IndexError) as exc:
+            raise CloudError(f"{p}: its data is not numbers x y z ({str(exc)[:80]}); expected "
+                             "one point a line") from None
 
 
 def _read_open3d(p: Path) -> np.ndarray:
@@ -309,9 +341,11 @@ def _read_open3d(p: Path) -> np.ndarray:
 
     size = p.stat().st_size
     if p.suffix.lower() == ".ply":
-        _check_ply(p, size)
+        ascii_data = _check_ply(p, size)
     else:
-        _check_pcd(p, size, _pcd_header(p))
+        ascii_data = _check_pcd(p, size, _pcd_header(p))
+    if ascii_data is not None:
+        return _read_ascii(p, *ascii_data)
     with o3d.utility.VerbosityContextManager(o3d.utility.VerbosityLevel.Error):
         try:
             cloud = o3d.t.io.read_point_cloud(str(p))

@@ -437,3 +437,36 @@ def test_espeak_to_wav_removes_its_temporary_folder(tmp_path, monkeypatch) -> No
     given.mkdir()
     WavBackend(given).close()
     assert given.is_dir()                        # a folder that was given is kept
+
+
+@pytest.mark.parametrize("name, data, needle", [
+    ("a.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
+     "no x, y and z"),
+    ("a.pcd", b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"
+              b"HEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\nabc def ghi\n", "not numbers")])
+def test_clouds_without_xyz_or_with_words_are_refused(tmp_path, capsys, name: str,
+                                                       data: bytes, needle: str) -> None:
+    f = tmp_path / name
+    f.write_bytes(data)
+    _refused(capsys, ["analyze", str(f)], needle)
+
+
+def test_summary_refuses_a_binary_file(tmp_path, capsys) -> None:
+    f = tmp_path / "x.bin"
+    f.write_bytes(b"\xff\xfe\x00garbage")
+    _refused(capsys, ["trial", "--summary", str(f)], "not a session log")
+
+
+def test_bench_refuses_a_bad_scene_before_any_figure(tmp_path, capsys) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("a: [b")
+    _refused(capsys, ["bench", "--scene", str(bad), "--points", "1000", "--runs", "1",
+                      "--no-speech", "--out", str(tmp_path / "b.json")], "not valid YAML")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]
+
+
+def test_scan_refuses_a_file_as_a_port(tmp_path, capsys) -> None:
+    f = tmp_path / "port"
+    f.write_text("x")
+    _refused(capsys, ["scan", "--laser", str(f), "--servo", str(f), "--out",
+                      str(tmp_path / "s.ply")], "not a serial port")

@@ -102,6 +102,10 @@ def run(config: Config, args: argparse.Namespace) -> int:
     from app.outputs import Outputs, input_files, write_text
 
     outputs = Outputs({"--out": args.out}, inputs=input_files(args, "scene"))
+    from app.sim.scene import load_scene
+    from app.sources import resolve_path
+
+    load_scene(resolve_path(args.scene))      # a bad scene fails before any figure
     results = []
     for n in args.points:
         runs = args.runs if n <= 2_000_000 else min(args.runs, 3)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
+import stat
 import sys
 import threading
 from typing import Any
@@ -12,6 +14,7 @@ from typing import Any
 from app.config import Config
 from app.errors import DeviceError, InputError
 from app.hardware.emulate.faults import FAULTS, parse_faults
+from app.outputs import Outputs, input_files
 
 USB_IDS = {
     "15d1:0000": "Hokuyo URG-series laser (UTM-30LX)",
@@ -130,6 +133,11 @@ def run_scan(config: Config, args: argparse.Namespace) -> int:
     from app.scan.lines import assemble
 
     out = check_cloud_path(args.out)
+    Outputs({"--out": out}, inputs=input_files(args))    # never the config; checked first
+    for flag, port in (("--laser", args.laser), ("--servo", args.servo)):
+        if port and os.path.exists(port) and not stat.S_ISCHR(os.stat(port).st_mode):
+            raise InputError(f"{flag} {port}: not a serial port (a file or a folder); "
+                             "expected a device such as /dev/ttyACM0 (see guidedog devices)")
     sources = dataclasses.replace(config.sources,
                                   laser_port=args.laser or config.sources.laser_port,
                                   servo_port=args.servo or config.sources.servo_port)

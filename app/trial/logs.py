@@ -112,7 +112,7 @@ def read_events(path: str | Path, note: Note) -> list[LogEvent]:
             skipped += 1
             if skipped > MAX_NOTES:
                 continue
-            if last and torn_last:
+            if last and torn_last and line.lstrip().startswith(b"{"):
                 skipped -= 1      # a session killed mid-line: a log all the same
                 notes.append(f"{p}: line {number} is incomplete (the session was cut off); "
                              "skipped")
