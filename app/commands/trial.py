@@ -1,10 +1,12 @@
 """``guidedog trial``: run a trial script, summarise logs, or replay a log (``trial-log.md``).
 
-- ``guidedog trial SCRIPT [--log FILE] [--participant ID]``: one plain line per step; exit 1
-  when an ``expect`` fails, a ``wait`` times out or a task is not done (one line on stderr:
-  the step and what was expected); exit 2 for a bad script.
-- ``guidedog trial --summary LOG... [--csv FILE]``: per session and task, one line each;
-  ``--csv`` also writes the figures for a spreadsheet (``-``: CSV on stdout instead).
+- ``guidedog trial SCRIPT [--log FILE] [--participant ID] [--maps DIR]``: one plain line per
+  step; exit 1 when an ``expect`` fails, a ``wait`` times out or a task is not done (one line
+  on stderr: the step and what was expected); exit 2 for a bad script. ``--maps`` draws the
+  floor map of every scan into DIR.
+- ``guidedog trial --summary LOG... [--csv FILE] [--plot FILE.png]``: per session and task,
+  one line each; ``--csv`` also writes the figures for a spreadsheet (``-``: CSV on stdout
+  instead); ``--plot`` draws task times and collisions per participant.
 - ``guidedog trial --replay LOG``: press the logged keys again; exit 1 when what is said
   differs.
 """
@@ -44,6 +46,13 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--csv", metavar="FILE", default=None,
                    help="with --summary: also write the figures as CSV to FILE (- for "
                         "stdout)")
+    p.add_argument("--maps", metavar="DIR", default=None,
+                   help="with SCRIPT: draw the floor map of every scan into DIR (scan-01.png, "
+                        "...; the folder is made if its parent exists), with the route to the "
+                        "open task's item")
+    p.add_argument("--plot", metavar="FILE.png", default=None,
+                   help="with --summary: draw the study's task times and collisions per "
+                        "participant as a PNG picture")
     p.add_argument("--replay", metavar="LOG", default=None,
                    help="replay the keys and walks of LOG and report what was said "
                         "differently")
@@ -83,10 +92,15 @@ def run(config: Config, args: argparse.Namespace) -> int:
                          "--replay LOG" + (f"; got {' and '.join(modes)}" if modes else ""))
     if args.csv and not args.summary:
         raise InputError("trial: --csv goes with --summary LOG...")
+    if getattr(args, "plot", None) and not args.summary:
+        raise InputError("trial: --plot goes with --summary LOG...")
+    if getattr(args, "maps", None) and not args.script:
+        raise InputError("trial: --maps goes with SCRIPT")
     if args.summary:
         if args.log:
             raise InputError("trial: --log goes with SCRIPT, not with --summary")
-        return _summary(args.summary, args.csv, input_files(args, "summary"))
+        return _summary(args.summary, args.csv, input_files(args, "summary"),
+                        getattr(args, "plot", None))
     if args.replay:
         return _replay(args.replay)
     return _trial(config, args)
@@ -99,6 +113,7 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
 
     if args.log:      # checked before the script: never the script, never a new folder
         check_log_path("--log", args.log, input_files(args, "script"))
+    maps = _maps_dir(args.maps) if getattr(args, "maps", None) else None
     script = load_script(find("trials", args.script) or args.script, config)
     run_config = trial_config(config, script, speech=getattr(args, "speech", None),
                               voice=getattr(args, "voice", None),
@@ -108,7 +123,8 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
                                                                 participant)
     runner = TrialRunner(script, run_config, log_path, participant=participant, out=_out,
                          show_said=not run_config.quiet,
-                         ask=_ask if sys.stdin is not None and sys.stdin.isatty() else None)
+                         ask=_ask if sys.stdin is not None and sys.stdin.isatty() else None,
+                         maps_dir=maps)
     result = runner.run()
     if runner.log_error:
         raise GuidedogError(runner.log_error)
@@ -117,11 +133,30 @@ def _trial(config: Config, args: argparse.Namespace) -> int:
     return 0
 
 
-def _summary(logs: list[str], csv_path: str | None, inputs: list[str]) -> int:
+def _maps_dir(text: str) -> Path:
+    """``--maps DIR``: a folder, made when its parent exists; checked before the trial."""
+    folder = Path(text)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"--maps {text}: not a folder; expected a folder for the pictures")
+    if not folder.exists():
+        if not folder.parent.is_dir():
+            raise InputError(f"--maps {text}: {folder.parent} does not exist; expected a "
+                             "folder whose parent exists")
+        try:
+            folder.mkdir()
+        except OSError as exc:
+            raise InputError(f"--maps {text}: cannot make the folder ({exc.strerror})") from None
+    return folder
+
+
+def _summary(logs: list[str], csv_path: str | None, inputs: list[str],
+             plot: str | None = None) -> int:
     from app.trial.logs import read_sessions
     from app.trial.summary import report, summarise, to_csv
 
-    outputs = Outputs({"--csv": csv_path}, inputs=inputs)
+    if plot and not plot.lower().endswith(".png"):
+        raise InputError(f"--plot {plot}: expected a .png file name")
+    outputs = Outputs({"--csv": csv_path, "--plot": plot}, inputs=inputs)
     sessions = [s for log in logs for s in read_sessions(log, _note)]
     rows = summarise(sessions)
     if not rows:
@@ -129,12 +164,17 @@ def _summary(logs: list[str], csv_path: str | None, inputs: list[str]) -> int:
     if csv_path == "-":
         sys.stdout.write(to_csv(rows))
         sys.stdout.flush()
-        return 0
-    for line in report(rows):
-        _out(line)
-    if csv_path:
-        with outputs.writing() as temp:
-            write_text("--csv", temp["--csv"], to_csv(rows))
+    else:
+        for line in report(rows):
+            _out(line)
+    if "--csv" in outputs or "--plot" in outputs:
+        with outputs.writing() as temp:     # all of them or none
+            if "--csv" in outputs:
+                write_text("--csv", temp["--csv"], to_csv(rows))
+            if "--plot" in outputs:
+                from app.trial.plot import write_study
+
+                write_study(temp["--plot"], rows)
     return 0
 
 

@@ -22,6 +22,7 @@ the message spoken to its end by the backend, not cut off by a later key and not
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import datetime as dt
 import math
@@ -226,12 +227,15 @@ class TrialRunner:
         sleep: waits for pause steps (injected in tests).
         ask: asks the participant a question at the terminal and returns the answer, for
             answer steps without a scripted ``given`` answer; None when there is no one to ask.
+        maps_dir: draw the floor map of every scan into this folder (``scan-01.png``, ...,
+            see :mod:`app.maps`), with the route to the open task's item; None draws none.
     """
 
     def __init__(self, script: TrialScript, config: Config, log_path: Path, *,
                  participant: str | None = None, out: Out | None = None,
                  show_said: bool = True, sleep: Callable[[float], None] = time.sleep,
-                 ask: Callable[[str], str] | None = None) -> None:
+                 ask: Callable[[str], str] | None = None,
+                 maps_dir: Path | None = None) -> None:
         self.script = script
         self.config = config
         self.log_path = Path(log_path)
@@ -242,6 +246,9 @@ class TrialRunner:
         self._show_said = show_said
         self._sleep = sleep
         self._ask = ask
+        self.maps_dir = maps_dir
+        self._session: ConsoleSession | None = None
+        self._scans: list[tuple[dict[str, Any], str | None, str]] = []
         self._heard_from = 0
         self.said: list[tuple[str, int]] = []
         self._expect_from = 0
@@ -274,7 +281,7 @@ class TrialRunner:
             ScriptError: the task names an item the scan does not have.
         """
         log = JsonlEventLog(self.log_path, fsync=self.config.trial.fsync)
-        recorder = Recorder(log)
+        recorder = Recorder(self._watch_scans(log))
         session: ConsoleSession | None = None
         total = len(self.script.steps)
         reason = "error"
@@ -284,6 +291,7 @@ class TrialRunner:
             session = build_session(self.config, self.script.source, on_event=recorder,
                                     printer=self._printer(recorder),
                                     mode=headless_mode(self.config))
+            self._session = session
             recorder("session_start", participant=self.participant, source=self.script.source,
                      voice=self.config.speech.voice, config=plain(self.config),
                      version=__version__, seed=self.config.analysis.seed,
@@ -332,6 +340,52 @@ class TrialRunner:
                 recorder("session_end", reason=reason)
             log.close()
             self.log_error = log.error
+            self._draw_maps()
+
+    # -- maps --------------------------------------------------------------------------
+
+    def _watch_scans(self, log: JsonlEventLog) -> Callable[..., None]:
+        """The log sink, keeping each scan's model (and the open task's item) for a map."""
+        def forward(type: str, /, **fields: Any) -> None:
+            log(type, **fields)
+            session = self._session
+            if type == "scan_done" and self.maps_dir is not None and session is not None \
+                    and session.model is not None:
+                where = ""
+                walker = session.surveyor.walker
+                if walker is not None:
+                    x, y = walker.position
+                    where = (f", from x {x:.1f}, y {y:.1f} metres, heading "
+                             f"{walker.heading:.0f} degrees")
+                near = self._task.near if self._task is not None else None
+                self._scans.append((copy.deepcopy(session.model), near, where))
+        return forward
+
+    def _draw_maps(self) -> None:
+        """One picture a scan into :attr:`maps_dir`, and one line saying so."""
+        if self.maps_dir is None:
+            return
+        from app.errors import InputError
+        from app.maps import write_map
+        from app.routes.plan import plan_route
+
+        drawn = 0
+        for k, (model, near, where) in enumerate(self._scans, 1):
+            route, label = None, "route"
+            item = next((it for it in all_items(model) if it.get("id") == near), None)
+            if item is not None:
+                planned = plan_route(model, item, self.config.routes)
+                if planned is not None:
+                    route, label = planned.waypoints, f"route to {near}"
+            path = self.maps_dir / f"scan-{k:02d}.png"
+            try:
+                write_map(path, model, route=route, route_label=label,
+                          title=f"{self.script.name}: scan {k}{where}")
+                drawn += 1
+            except InputError as exc:
+                self._out(f"Map of scan {k}: not drawn: {exc}")
+        self._out(f"Maps: {drawn} of {_plural(len(self._scans), 'scan')} drawn in "
+                  f"{self.maps_dir}")
 
     def _scans_failed(self, recorder: Recorder) -> str:
         """The failure line when a scan of the session failed (a trial whose scans all failed
