@@ -85,6 +85,11 @@ def overrides_from(args: argparse.Namespace) -> dict[str, Any]:
     """The configuration keys that command-line flags set."""
     over: dict[str, Any] = {}
     if getattr(args, "voice", None) is not None:
+        from app.resources import is_name
+
+        if not is_name(args.voice):     # a profile is named, never reached by a path
+            raise InputError(f"--voice {args.voice[:40]}: expected a voice profile name "
+                             "(guidedog voices lists them), not a path")
         over.setdefault("speech", {})["voice"] = args.voice
     if getattr(args, "speech", None) is not None:
         over.setdefault("speech", {})["backend"] = args.speech

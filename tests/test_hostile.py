@@ -191,7 +191,9 @@ def test_trial_script_numbers_are_finite_and_bounded(tmp_path, capsys, extra: st
 
 @pytest.mark.parametrize("argv", [["bench", "--runs", "100000000"],
                                   ["analyze", SCENE, "--gravity", "nan,0,1"],
-                                  ["analyze", SCENE, "--seed", "x"]])
+                                  ["analyze", SCENE, "--seed", "x"],
+                                  ["analyze", SCENE, "--voice", "../../config/default"],
+                                  ["analyze", SCENE, "--voice", "/etc/passwd"]])
 def test_flags_that_mean_nothing_are_exit_2(capsys, argv: list[str]) -> None:
     _refused(capsys, argv)
 
