@@ -10,9 +10,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from app.vocabulary import HAZARD_KINDS as KINDS
+from app.vocabulary import HAZARD_TYPES
+
 Z95 = 1.959964
-HAZARD_KINDS = ("step_down", "stairs_down", "drop_off", "step_up", "stairs_up", "ramp_down",
-                "ramp_up", "low_obstacle", "overhang")
+HAZARD_KINDS = tuple(sorted(HAZARD_TYPES, key=lambda t: not KINDS[t].drop))
+"""The hazard types in the order the summary lists them: the drops first."""
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float] | None:
