@@ -6,8 +6,10 @@ non-numeric or absurdly large file raises :class:`~app.errors.CloudError` with o
 
 from __future__ import annotations
 
+import io
 import math
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -112,6 +114,31 @@ def _read_npy(p: Path) -> np.ndarray:
 
 
 def _read_xyz(p: Path) -> np.ndarray:
+    """x y z a line (commas allowed, ``#`` comments): counted first, then parsed by numpy in
+    blocks; a bad line is found and named by :func:`_xyz_error`."""
+    _check_count(p, _data_lines(p, 0, p.stat().st_size))
+    blocks = []
+    with p.open("rb") as fh:
+        while True:
+            block = fh.readlines(8 * 1024 * 1024)
+            if not block:
+                break
+            text = b"".join(block).replace(b",", b" ").decode("utf-8", errors="replace")
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")         # a block of comments only
+                    blocks.append(np.loadtxt(io.StringIO(text), dtype=np.float64,
+                                             comments="#", usecols=(0, 1, 2), ndmin=2))
+            except (ValueError, IndexError):
+                return _xyz_error(p)
+    pts = np.concatenate(blocks) if blocks else np.zeros((0, 3))
+    if not len(pts):
+        raise CloudError(f"{p}: no points; expected lines of x y z")
+    return pts
+
+
+def _xyz_error(p: Path) -> np.ndarray:
+    """Read line by line to the first bad line and refuse it (only after numpy failed)."""
     rows = []
     with p.open("r", encoding="utf-8", errors="replace") as fh:
         for number, line in enumerate(fh, 1):
