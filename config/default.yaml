@@ -159,6 +159,72 @@ analysis:
       # A step's or kerb's height is measured from the local ground this far (metres) on
       # each side of its edge.
       kerb_side_m: 0.3
+    # Doors in the wall lines: open only where beams went through, a gap hidden behind
+    # furniture at most a possible door.
+    openings:
+      # A door's gap is this wide at least ...
+      door_width_min_m: 0.6
+      # ... and at most (metres) ...
+      door_width_max_m: 1.6
+      # ... and the wall is missing from the floor to at least this height (metres).
+      door_gap_top_m: 1.9
+      # Doors are looked for this close (metres): farther, a gap in the sampling looks alike.
+      max_range_m: 12.0
+      # A wall bin whose returns average this close to the face (metres) is wall ...
+      in_plane_m: 0.02
+      # ... or, on a rough or noisy face, within twice its spread, up to this (metres).
+      in_plane_max_m: 0.05
+      # The face is followed along the wall in stretches this long (metres) ...
+      face_bin_m: 0.25
+      # ... from its returns above this height (metres), over doors and most furniture.
+      lintel_m: 2.05
+      # A return this far behind the wall's line (metres) was seen through an opening.
+      beyond_m: 0.1
+      # An opening is open when beams went through this share of its columns ...
+      open_beams: 0.5
+      # ... or this many returns lie beyond it, with that share of its beams gone through ...
+      min_beyond: 10
+      # ... those returns reached through this much of its height (metres).
+      min_beyond_span_m: 1.0
+      # A gap hidden below by this share, with the beams gone through above it, is a possible
+      # door (state unknown).
+      hidden_share: 0.5
+    # Objects as they stand: what belongs together, their classes, their hazards.
+    objects:
+      # Returns this near the sensor's foot (metres) are its stand and the user's feet.
+      stand_radius_m: 0.35
+      # An object lower than this (metres, knee height) is a low obstacle.
+      low_obstacle_m: 0.45
+      # An object whose underside is this high (metres, chest height) ...
+      overhang_min_m: 1.0
+      # ... up to this high (head height) is an overhang: the cane passes under it.
+      overhang_max_m: 2.0
+      # An object whose underside is this high (metres) hangs: its class is not guessed.
+      hanging_m: 1.0
+      # A table's leg or panel, or its top's edge seen side on, is this thin at most (metres).
+      leg_m: 0.15
+      # Table and desk tops are this high at least ...
+      table_top_min_m: 0.55
+      # ... and at most (metres).
+      table_top_max_m: 0.95
+      # A table top is this long at most ...
+      table_length_max_m: 2.6
+      # ... and this wide at most (metres): pieces that fit are one table.
+      table_width_max_m: 1.6
+      # A bed is this long at least ...
+      bed_length_m: 1.75
+      # ... and this wide at least (metres).
+      bed_width_m: 0.85
+      # Returns above this height (metres) are a headboard or a sofa's back.
+      tall_part_m: 0.72
+      # A closed cabinet this high (metres) ...
+      wardrobe_height_m: 2.05
+      # ... or this long (metres) is a wardrobe; else a cupboard.
+      wardrobe_length_m: 1.5
+      # A night stand has at least this share of its returns on its sides ...
+      nightstand_sides: 0.2
+      # ... covering at least this share of its length (a side table's legs cover little).
+      nightstand_cover: 0.7
 
 speech:
   # espeak (the espeak-ng program), speechd (speech-dispatcher), text (print only),

@@ -1,7 +1,8 @@
 name: count the chairs
 description: >-
-  In the seminar room (two chairs round the table), step through the objects with o and
-  through level 6 (objects) with 6, listening for chairs.
+  In the seminar room (a table, two chairs round it, a cupboard and a bin: five objects),
+  step through the objects with o and through level 6 (objects) with 6, listening for
+  chairs.
 participant: P00
 scene: scenes/seminar_room.yaml
 voice: default
@@ -12,7 +13,7 @@ steps:
   - keys: [o, o]
   - expect: {said: "chair"}
   - keys: [o, o, o, o, o, o]
-  - expect: {said: "of 8"}
+  - expect: {said: "of 5"}
   - keys: ["6", "6"]
   - expect: {said: "chair"}
   - key: a

@@ -4,11 +4,15 @@ The returns above the floor that belong to no wall, floor or ceiling plane (and 
 step) are binned on a 5-centimetre floor grid; each 8-connected group of cells is one object.
 Its footprint (a minimum-area rectangle in the floor frame), height and height profile (a top
 surface, a seat, boards, a thin stem under a shade) give its class by rules; the low ones are
-also low obstacles, and tables and desks with floor visible below are overhangs.
+also low obstacles, and what hangs between chest and head height over visible floor (a wall
+shelf, a sign) is an overhang; a table top is the table. A table seen from about its own height
+is the edge of its top and its legs, apart: they are joined into one table. The returns at the
+sensor's foot are its stand and the user's feet, not objects.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,20 +21,23 @@ import numpy as np
 from app.analysis.geometry2d import nearest_in_polygon, placed
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
+from app.understanding.params import ObjectParams, detector_params
 from app.understanding.regions import components, grow
 from app.vocabulary import ObjectClass
 
 CELL_M = 0.05
 MIN_POINTS = 12
 WALL_CLEAR_M = 0.06          # returns this close to a wall's face belong to the wall
-LOW_OBSTACLE_M = 0.45        # knee height: an object under it is a tripping hazard
-OVERHANG_MIN_M = 0.6
 
 
 @dataclass(frozen=True)
 class Shape:
     """What the classifier looks at: footprint ``length >= width``, ``height``, and shares of
-    returns near the top, in the middle and per height band."""
+    returns near the top, in the middle and per height band; ``bottom`` its underside's
+    height; ``tall_along`` and ``tall_across`` how much of its length and width the returns
+    above ``tall_part_m`` span (a headboard spans a bed's width at one end, a sofa's back
+    its length); ``legs``: a top found joined to its legs; ``mid_cover`` how much of its
+    length the returns between foot and top cover."""
 
     length: float
     width: float
@@ -45,6 +52,20 @@ class Shape:
     head_ratio: float
     centre: tuple[float, float] = (0.0, 0.0)
     yaw: float = 0.0
+    bottom: float = 0.0
+    tall_along: float = 0.0
+    tall_across: float = 0.0
+    legs: bool = False
+    mid_cover: float = 0.0
+
+
+def _axes(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The footprint's mean, and each return's position along its principal axis and across."""
+    c = xy.mean(axis=0)
+    rel = xy - c
+    _, vecs = np.linalg.eigh(rel.T @ rel)
+    axis = vecs[:, 1]
+    return c, rel @ axis, rel @ np.array([-axis[1], axis[0]])
 
 
 def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
@@ -63,9 +84,25 @@ def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
     return centre, max(length, width), min(length, width), yaw
 
 
-def shape_of(pts: np.ndarray) -> Shape:
-    """The classifier's view of one object's returns (user frame, z above the floor)."""
+def _tall_spans(pts: np.ndarray, length: float, width: float,
+                tall_m: float) -> tuple[float, float]:
+    """How much of the length and of the width the returns above ``tall_m`` span."""
+    tall = pts[:, 2] > tall_m
+    if tall.sum() < 5 or tall.all():
+        return 0.0, 0.0
+    _, u, v = _axes(pts[:, :2])
+    if float(np.ptp(u)) < float(np.ptp(v)):
+        u, v = v, u
+    su = float(np.subtract(*np.percentile(u[tall], [95, 5])))
+    sv = float(np.subtract(*np.percentile(v[tall], [95, 5])))
+    return su / max(length, 0.05), sv / max(width, 0.05)
+
+
+def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape:
+    """The classifier's view of one object's returns (user frame, z above the floor);
+    ``legs``: they are a top joined to its legs; ``tall_m``: above it, a headboard or a back."""
     centre, length, width, yaw = _rectangle(pts[:, :2])
+    along, across = _tall_spans(pts, length, width, tall_m)
     z = pts[:, 2]
     height = float(np.percentile(z, 98))
     hist = np.bincount(np.clip((z / 0.05).astype(int), 0, 60), minlength=61)
@@ -80,7 +117,25 @@ def shape_of(pts: np.ndarray) -> Shape:
                  levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2]),
                  round=_round(pts[z < height - 0.05, :2]), mid_width=_mid_width(pts),
                  head_ratio=_head_ratio(pts, height),
-                 centre=(float(centre[0]), float(centre[1])), yaw=yaw)
+                 centre=(float(centre[0]), float(centre[1])), yaw=yaw,
+                 bottom=float(np.sort(z)[min(2, len(z) - 1)]), tall_along=along,
+                 tall_across=across, legs=legs, mid_cover=_mid_cover(pts, height))
+
+
+def _mid_cover(pts: np.ndarray, height: float) -> float:
+    """How much of the footprint's length (or width, whichever more) the returns between its
+    foot and its top cover, in 5-centimetre bins: a solid side covers it all, legs little."""
+    _, u, v = _axes(pts[:, :2])
+    mid = (pts[:, 2] > 0.15) & (pts[:, 2] < height - 0.1)
+    if mid.sum() < 3:
+        return 0.0
+    best = 0.0
+    for x in (u, v):
+        lo = float(np.percentile(x, 2))
+        n = max(1, int((float(np.percentile(x, 98)) - lo) / CELL_M) + 1)
+        bins = np.unique(np.clip(((x[mid] - lo) / CELL_M).astype(int), 0, n - 1))
+        best = max(best, len(bins) / n)
+    return best
 
 
 def _head_ratio(pts: np.ndarray, height: float) -> float:
@@ -132,27 +187,44 @@ def _round(xy: np.ndarray) -> bool:
     return bool(np.sqrt(np.mean(resid ** 2)) < 0.012)
 
 
-def classify(s: Shape, planar: bool = False) -> tuple[ObjectClass, float]:
+def classify(s: Shape, planar: bool = False,
+             p: ObjectParams | None = None) -> tuple[ObjectClass, float]:
     """A class and a confidence for a shape, by rules (first match wins).
 
     ``planar``: most of its returns lie on a detected plane (furniture's faces, not a body).
+    ``p``: the thresholds (default: the default configuration's).
     """
+    p = p if p is not None else _default_params()
     L, W, H = s.length, s.width, s.height
+    if s.legs:
+        return "table", 0.6           # a top on its legs, seen in pieces
     if H >= 1.9 and L <= 0.3:
         return "pole", 0.8
     if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
-        return "lamp", 0.7
+        return "lamp", 0.7            # a shade over a stem too thin to be seen
+    if s.bottom >= p.hanging_m:
+        return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a shelf
     if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
             and s.head_ratio < 0.75:
         return "person", 0.7
     if H >= 1.0 and L >= 0.35:
         if s.levels >= 3 or s.hollow:
             return "shelf", 0.6
+        if H >= 1.7 and W >= 0.45 and (p.wardrobe_height_m <= H or p.wardrobe_length_m <= L):
+            return "wardrobe", 0.55
         return "cupboard", 0.6
+    if p.bed_length_m <= L and p.bed_width_m <= W and H <= 1.2 \
+            and (H <= 0.68 or (s.tall_across >= 0.6 and s.tall_along <= 0.35)):
+        return "bed", 0.6             # a mattress's flat top, a headboard across one end
     if 0.78 <= H <= 1.1 and L >= 1.3 and W >= 0.5:
         return "sofa", 0.65
     if 0.8 <= H <= 1.15 and L <= 0.8:
         return "chair", 0.65
+    if L <= 0.6 and H < 1.0 and s.bottom >= 0.3:
+        return "unknown", 0.3         # only the top of a small thing seen: it cannot tell
+    if 0.42 <= H <= 0.7 and L <= 0.6 and W >= 0.3 and not s.round and s.top_share >= 0.3 \
+            and s.mid_share >= p.nightstand_sides and s.mid_cover >= p.nightstand_cover:
+        return "nightstand", 0.5      # a small cabinet: solid sides and a flat top
     if 0.6 <= H <= 0.9 and L >= 0.5 and W <= 0.15 and s.top_share >= 0.3:
         return "table", 0.45          # a table top's edge, seen from its own height
     if 0.35 <= H <= 0.6 and L >= 0.7 and W <= 0.5:
@@ -170,6 +242,7 @@ def classify(s: Shape, planar: bool = False) -> tuple[ObjectClass, float]:
 
 def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     """Add ``objects`` to the model, and low obstacles and overhangs to the hazards' inputs."""
+    p = detector_params(cfg).objects
     pts = a.user_points
     # structure: the floor, the ceiling and the planes that became walls (a cupboard's front
     # is a vertical plane too, but no wall)
@@ -181,7 +254,10 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     role = roles[a.plane_of]                      # -1 indexes "none"
     keep = (role != "floor") & (role != "ceiling") & (role != "wall") \
         & (pts[:, 2] > cfg.obstacle_min_height_m) & (pts[:, 2] <= cfg.z_max_m + 0.3)
-    keep &= np.hypot(pts[:, 0], pts[:, 1]) <= cfg.grid_radius_m
+    foot = np.hypot(pts[:, 0], pts[:, 1])
+    keep &= foot <= cfg.grid_radius_m
+    # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
+    keep &= ~((foot < p.stand_radius_m) & (pts[:, 2] < a.floor.offset + 0.1))
     for w in a.walls:                               # a wall's own clutter: frames, leaves
         d = pts[:, :2] @ w.normal + w.offset
         s = pts[:, :2] @ w.direction
@@ -213,6 +289,8 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         labels, count = components(occ, diagonal=True)
         labels = _merge_clusters(labels, count, ij, obj[:, 2])
         count = int(labels.max()) + 1 if labels.size and labels.max() >= 0 else 0
+        labels, tables = _join_tables(labels, count, ij, obj, p)
+        count = int(labels.max()) + 1 if labels.size and labels.max() >= 0 else 0
         point_label = labels[ij[:, 0], ij[:, 1]]
         order = np.argsort(point_label, kind="stable")
         bounds = np.searchsorted(point_label[order], np.arange(count + 1))
@@ -221,11 +299,11 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
             members = obj[sel]
             if len(members) < MIN_POINTS:
                 continue
-            shape = shape_of(members)
+            shape = shape_of(members, legs=k in tables, tall_m=p.tall_part_m)
             if _door_leaf(shape, members, a):
                 continue
             planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
-            item, hz = _object_item(members, shape, planar)
+            item, hz = _object_item(members, shape, p, planar)
             if item is not None:
                 items.append(item)
                 hazards += hz
@@ -299,6 +377,79 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
     return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
 
 
+def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
+                 obj: np.ndarray, p: ObjectParams) -> tuple[np.ndarray, set[int]]:
+    """One table from its pieces: seen from about its own height, a table is its top (or only
+    the top's edge) and its legs or side panels, apart on the floor plan.
+
+    Pieces at table-top height (``table_top_min_m`` to ``table_top_max_m``, their tops
+    within 12 centimetres of each other) that together fit in a table's top
+    (``table_length_max_m`` by ``table_width_max_m``) are one object when one of them is a
+    top (a flat surface: most returns near its height) and the others are thin (``leg_m``:
+    legs, panels, the top's edge). A chair or a bin is never thin, so it stays apart.
+
+    Returns:
+        The new labels, and the labels of the tables so joined that stand on legs only
+        (posts, not panels).
+    """
+    if count < 2:
+        return labels, set()
+    lab = labels[ij[:, 0], ij[:, 1]]
+    order = np.argsort(lab, kind="stable")
+    bounds = np.searchsorted(lab[order], np.arange(count + 1))
+    pieces: dict[int, tuple[float, bool, bool]] = {}     # label: height, top, post
+    for k in range(count):
+        pts = obj[order[bounds[k]:bounds[k + 1]]]
+        if len(pts) < 3:
+            continue
+        h = float(np.percentile(pts[:, 2], 98))
+        if not p.table_top_min_m <= h <= p.table_top_max_m:
+            continue
+        _, length, width, _ = _rectangle(pts[:, :2])
+        top = length >= 0.3 and float(np.mean(pts[:, 2] > h - 0.15)) >= 0.3
+        if top or width <= p.leg_m:
+            pieces[k] = (h, top, length <= p.leg_m)
+    if len(pieces) < 2 or not any(top for _, top, _ in pieces.values()):
+        return labels, set()
+    parent = {k: k for k in pieces}
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    def points(r: int) -> np.ndarray:
+        return np.concatenate([obj[order[bounds[k]:bounds[k + 1]]] for k in pieces
+                               if root(k) == r])
+
+    def thin(r: int) -> bool:
+        return all(not pieces[k][1] or _rectangle(points(k)[:, :2])[2] <= p.leg_m
+                   for k in pieces if root(k) == r)
+
+    tops = sorted((k for k in pieces if pieces[k][1]), key=lambda k: -len(points(k)))
+    for kt in tops:
+        for k in sorted(pieces, key=lambda k: -pieces[k][0]):
+            rt, rk = root(kt), root(k)
+            if rt == rk or abs(pieces[kt][0] - pieces[k][0]) > 0.12:
+                continue
+            if pieces[k][1] and not (thin(rk) or thin(rt)):
+                continue                         # two wide tops: two tables
+            both = np.vstack([points(rt), points(rk)])
+            _, length, width, _ = _rectangle(both[:, :2])
+            if length <= p.table_length_max_m and width <= p.table_width_max_m:
+                parent[rk] = rt
+    groups: dict[int, list[int]] = {}
+    for k in pieces:
+        groups.setdefault(root(k), []).append(k)
+    roots = np.arange(count)
+    for r, ks in groups.items():
+        roots[ks] = r
+    _, dense = np.unique(roots, return_inverse=True)
+    on_legs = {int(dense[r]) for r, ks in groups.items()
+               if len(ks) >= 2 and all(pieces[k][1] or pieces[k][2] for k in ks)}
+    return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1), on_legs
+
+
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
     """An open door's leaf: thin, door-high and door-wide, with an end at a wall."""
     if not (s.width <= 0.12 and 1.7 <= s.height <= 2.3 and 0.5 <= s.length <= 1.3):
@@ -307,11 +458,19 @@ def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
     return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < 0.2 for w in a.walls)
 
 
-def _object_item(members: np.ndarray, s: Shape,
+@functools.cache
+def _default_params() -> ObjectParams:
+    """The default configuration's object thresholds, for a shape classified on its own."""
+    from app.config import load_config
+
+    return detector_params(load_config().analysis).objects
+
+
+def _object_item(members: np.ndarray, s: Shape, p: ObjectParams,
                  planar: bool = False) -> tuple[dict[str, Any] | None, list[tuple]]:
     if s.height < 0.1 or (s.length < 0.08 and s.height < 0.3):
         return None, []                             # a speck: noise, not a thing
-    cls, conf = classify(s, planar)
+    cls, conf = classify(s, planar, p)
     centre, length, width, yaw = np.array(s.centre), s.length, s.width, s.yaw
     corners = _corners(centre, length, width, yaw)
     near = nearest_in_polygon(corners)
@@ -319,10 +478,13 @@ def _object_item(members: np.ndarray, s: Shape,
             "size": [round(length, 2), round(width, 2), round(s.height, 2)],
             "yaw_deg": round(yaw, 1), "confidence": conf, **placed(near)}
     hazards = []
-    if s.height <= LOW_OBSTACLE_M:                  # anything under the knee trips
+    if s.height <= p.low_obstacle_m:                  # anything under the knee trips
         hazards.append(("low_obstacle", corners, s.height, {"object_class": cls}, None))
-    if cls in ("table", "desk") and s.height >= OVERHANG_MIN_M:
-        hazards.append(("overhang", corners, s.height, {"object_class": cls}, None))
+    if p.overhang_min_m <= s.bottom <= p.overhang_max_m and cls != "lamp":
+        # between chest and head height with the floor below: the cane passes under it (a
+        # table top is the table, found by the cane, not an overhang); its height is its
+        # underside's
+        hazards.append(("overhang", corners, s.bottom, {"object_class": cls}, None))
     return item, hazards
 
 

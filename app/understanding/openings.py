@@ -19,27 +19,16 @@ from app.analysis.geometry2d import placed
 from app.analysis.result import Analysis
 from app.analysis.walls import WallSegment
 from app.config import AnalysisConfig
+from app.understanding.params import OpeningParams, detector_params
 from app.understanding.regions import ZBuffer, zbuffer
 
 BIN_M = 0.05
-IN_PLANE_M = 0.02           # a bin is on the face when its returns average this close ...
-IN_PLANE_MAX_M = 0.05       # ... or, on a rough or noisy face, up to twice its spread
 DENSE = 0.6                 # share of wall seen on each side of an opening
-DOOR_WIDTH = (0.6, 1.6)
 WINDOW_WIDTH = (0.4, 3.5)
 DOOR_TOP_M = 1.8
-DOOR_GAP_TOP_M = 1.9        # a door's gap reaches at least this high (doors are 2 m or more)
-MAX_RANGE_M = 12.0
 MIN_SILL_M = 0.3
 MIN_PANE_M = 0.5
 FACE_FIT_M = 0.025          # the face is refit on the returns this close to its first fit
-FACE_BIN_M = 0.25           # the face is followed along the wall in stretches this long ...
-LINTEL_M = 2.05             # ... from its returns above this height (over doors, furniture)
-BEYOND_M = 0.1              # a return this far behind the wall's line was seen through it
-OPEN_BEAMS = 0.5            # share of an opening's columns beams went through: open
-MIN_BEYOND = 10             # ... or this many returns beyond it, and most beams gone through
-MIN_BEYOND_SPAN_M = 1.0     # ... the returns beyond reached through this much of its height
-HIDDEN_SHARE = 0.5          # share of an opening hidden by something in front: possible door
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -61,11 +50,12 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     pts = a.user_points
     assert pts is not None                      # the pipeline sets it before detectors
     zbuf = zbuffer(a)
+    p = detector_params(cfg).openings
     for k, w in enumerate(a.walls):
         near = np.abs(pts[:, :2] @ w.normal + w.offset) < 2.5
         lay = _wall_layout(w, pts[near])
         s, d, z = lay["s"], lay["d"], lay["z"]
-        d = d - _face(s, d, z)               # measure from the face itself: the fitted line
+        d = d - _face(s, d, z, p)               # measure from the face itself: the fitted line
                                              # may lean toward a recessed door's leaf, and a
                                              # real wall bends by a few centimetres
         lo, hi = w.s0 - 1.0, w.s1 + 1.0      # an opening may reach past the seen ends
@@ -79,25 +69,25 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         key = col[close] * 30 + zb[close]
         n = np.bincount(key, minlength=nb * 30)
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
-        occ = ((n > 0) & (np.abs(mean_d) < _in_plane(d))).reshape(nb, 30)
+        occ = ((n > 0) & (np.abs(mean_d) < _in_plane(d, p))).reshape(nb, 30)
         # a column filled top to bottom with returns off the face is an open leaf's edge
         leafy = along & (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
         off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
         filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
         seen = occ.any(axis=1) | filled
-        # a column is a door column when the wall is missing from 0.15 m to DOOR_GAP_TOP_M
+        # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall
         # seen again lower down tops a shadow, not a door
-        door_col = (occ[:, 2:int(round(DOOR_GAP_TOP_M * 10))].sum(axis=1) <= 2) & ~filled
+        door_col = (occ[:, 2:int(round(p.door_gap_top_m * 10))].sum(axis=1) <= 2) & ~filled
         low_wall = occ[:, 1:9].any(axis=1)          # some wall below a sill
-        lintel = occ[:, int(round(DOOR_GAP_TOP_M * 10)) + 1:].any(axis=1)   # wall over a door
+        lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
-        crossing = beam_crossings(w, pts, zbuf.height)
+        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m)
         candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
             # the jambs lie inside the first wall bins on each side: half a bin each
             width = (a1 - a0 + 1) * BIN_M
-            if not DOOR_WIDTH[0] - BIN_M <= width <= DOOR_WIDTH[1]:
+            if not p.door_width_min_m - BIN_M <= width <= p.door_width_max_m:
                 continue
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
             if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
@@ -105,9 +95,9 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if not _framed(seen, a0, a1, zbuf, w, lo):
                 continue                     # not framed by wall on both sides
             centre = -w.offset * w.normal + (s0 + s1) / 2 * w.direction
-            if float(np.hypot(*centre)) > MAX_RANGE_M:
+            if float(np.hypot(*centre)) > p.max_range_m:
                 continue                     # too sparse that far to tell a door from a gap
-            state, confidence = _door_state(zbuf, w, s, d, z, s0, s1, crossing)
+            state, confidence = _door_state(zbuf, w, s, d, z, s0, s1, crossing, p)
             if state is None or (state == "unknown" and lintel[a0:a1].mean() < 0.5):
                 continue                     # a possible door needs wall seen above its gap
             extra: dict[str, Any] = {"state": state, "confidence": confidence}
@@ -160,11 +150,12 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # one window seen in pieces (something in front hides a part) is one window
         panes.sort()
         merged: list[list[float]] = []
-        for p in panes:
-            if merged and p[0] - merged[-1][1] < 0.45 and abs(p[2] - merged[-1][2]) < 0.15:
-                merged[-1][1] = max(merged[-1][1], p[1])
+        for pane in panes:
+            if merged and pane[0] - merged[-1][1] < 0.45 \
+                    and abs(pane[2] - merged[-1][2]) < 0.15:
+                merged[-1][1] = max(merged[-1][1], pane[1])
             else:
-                merged.append(list(p))
+                merged.append(list(pane))
         for s0, s1, height in merged:
             if s1 - s0 <= WINDOW_WIDTH[1]:
                 windows.append(_item(w, (s0 + s1) / 2, s1 - s0, wall_id,
@@ -213,10 +204,10 @@ def _through(zbuf: ZBuffer, w: WallSegment, s0: float, s1: float, z0: float,
     return float(np.mean(near > rng + 0.3))
 
 
-def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray) -> np.ndarray:
+def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams) -> np.ndarray:
     """Where the wall's face lies at each position ``s``, as a signed distance from its fitted
     line. Real walls and real scanners bend a face by several centimetres, so it is followed
-    locally (``FACE_BIN_M`` stretches, smoothed) from the returns above door height, where the
+    locally (``face_bin_m`` stretches, smoothed) from the returns above door height, where the
     wall runs on over doors and most furniture, and a recessed leaf cannot pull it; where none
     are seen, a fit of all the returns near the line (refit on those within ``FACE_FIT_M``)."""
     near = np.abs(d) < 0.12
@@ -228,12 +219,12 @@ def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray) -> np.ndarray:
     if keep.sum() >= 20:
         coef = np.polyfit(ss[keep], dd[keep], 0)
     base = float(coef[0])
-    high = near & (z > LINTEL_M)
+    high = near & (z > p.lintel_m)
     if high.sum() < 20:
         return np.full_like(d, base)
     lo = float(s.min())
-    nb = int((float(s.max()) - lo) / FACE_BIN_M) + 1
-    b = ((s[high] - lo) / FACE_BIN_M).astype(int)
+    nb = int((float(s.max()) - lo) / p.face_bin_m) + 1
+    b = ((s[high] - lo) / p.face_bin_m).astype(int)
     n = np.bincount(b, minlength=nb)
     mean = np.bincount(b, weights=d[high], minlength=nb) / np.maximum(n, 1)
     ok = np.abs(d[high] - mean[b]) < FACE_FIT_M              # trim once around the mean
@@ -242,29 +233,30 @@ def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray) -> np.ndarray:
     good = n >= 5
     if good.sum() < 2:
         return np.full_like(d, base)
-    centres = lo + (np.arange(nb) + 0.5) * FACE_BIN_M
+    centres = lo + (np.arange(nb) + 0.5) * p.face_bin_m
     face = np.interp(centres, centres[good], mean[good])
     face = np.convolve(np.pad(face, 1, mode="edge"), np.ones(3) / 3, mode="valid")
     return np.clip(np.interp(s, centres, face), -0.12, 0.12)
 
 
-def _in_plane(d: np.ndarray) -> float:
-    """How close to the face a bin's mean must lie to be wall: ``IN_PLANE_M``, or twice the
+def _in_plane(d: np.ndarray, p: OpeningParams) -> float:
+    """How close to the face a bin's mean must lie to be wall: ``in_plane_m``, or twice the
     face's own spread (robust, from the returns near it) on a rough or noisy real wall, at
-    most ``IN_PLANE_MAX_M``."""
+    most ``in_plane_max_m``."""
     near = np.abs(d) < 0.08
     if near.sum() < 20:
-        return IN_PLANE_M
+        return p.in_plane_m
     spread = 1.4826 * float(np.median(np.abs(d[near])))
-    return float(np.clip(2.0 * spread, IN_PLANE_M, IN_PLANE_MAX_M))
+    return float(np.clip(2.0 * spread, p.in_plane_m, p.in_plane_max_m))
 
 
-def beam_crossings(w: WallSegment, pts: np.ndarray, height: float) -> np.ndarray:
+def beam_crossings(w: WallSegment, pts: np.ndarray, height: float,
+                   beyond_m: float = 0.1) -> np.ndarray:
     """Where the beams of the returns beyond the wall's line crossed it: ``(K, 2)`` position
     along the wall and height. A return beyond the line was reached through an opening, so
     these are the places the beams went through."""
     d = pts[:, :2] @ w.normal + w.offset
-    beyond = d < -BEYOND_M
+    beyond = d < -beyond_m
     if not beyond.any():
         return np.zeros((0, 2))
     q = pts[beyond]
@@ -272,10 +264,11 @@ def beam_crossings(w: WallSegment, pts: np.ndarray, height: float) -> np.ndarray
     return np.column_stack([t * (q[:, :2] @ w.direction), height + t * (q[:, 2] - height)])
 
 
-def _beams_through(crossing: np.ndarray, s0: float, s1: float) -> tuple[float, int]:
+def _beams_through(crossing: np.ndarray, s0: float, s1: float,
+                   p: OpeningParams) -> tuple[float, int]:
     """Share of the 10-centimetre columns of the stretch ``s0 .. s1`` (from 0.1 metres to
     door height) that a beam went through to a return beyond the wall, and how many such
-    returns there are when they went through over ``MIN_BEYOND_SPAN_M`` of its height (else
+    returns there are when they went through over ``min_beyond_span_m`` of its height (else
     0: a few stray returns behind a bent wall's face are no opening)."""
     inner = (crossing[:, 0] > s0 + 0.05) & (crossing[:, 0] < s1 - 0.05) \
         & (crossing[:, 1] > 0.1) & (crossing[:, 1] < DOOR_TOP_M)
@@ -284,11 +277,12 @@ def _beams_through(crossing: np.ndarray, s0: float, s1: float) -> tuple[float, i
                              n_cols - 1))
     zc = crossing[inner, 1]
     span = float(np.ptp(zc)) if len(zc) else 0.0
-    return len(cols) / n_cols, int(inner.sum()) if span >= MIN_BEYOND_SPAN_M else 0
+    return len(cols) / n_cols, int(inner.sum()) if span >= p.min_beyond_span_m else 0
 
 
 def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: np.ndarray,
-                s0: float, s1: float, crossing: np.ndarray) -> tuple[str | None, float]:
+                s0: float, s1: float, crossing: np.ndarray,
+                p: OpeningParams) -> tuple[str | None, float]:
     """A door's state and how sure it is, from the evidence in its opening.
 
     closed: a leaf fills the opening just behind the wall's face. open: beams went through the
@@ -303,23 +297,23 @@ def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: 
     leaf_bins = np.unique(key[behind])
     if len(leaf_bins) >= 5 and len(leaf_bins) >= 0.7 * len(bins):
         return "closed", 0.8
-    beams, n_beyond = _beams_through(crossing, s0, s1)
+    beams, n_beyond = _beams_through(crossing, s0, s1, p)
     through = _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M)
     # seen at a slant, the beams through an opening meet its far reveal a little beyond the
     # line, and the rest go on without a return: some returns beyond and most beams through
-    if beams >= OPEN_BEAMS or (n_beyond >= MIN_BEYOND and through >= OPEN_BEAMS):
+    if beams >= p.open_beams or (n_beyond >= p.min_beyond and through >= p.open_beams):
         return "open", 0.9
     # an open leaf turned into the room hides part of its own opening: it stands at a jamb,
     # in front of the wall, door-high
     turned = ((np.abs(s - s0) < 0.12) | (np.abs(s - s1) < 0.12)) & (d > 0.1) & (d < 1.3) \
         & (z > 0.3) & (z < 1.9)
-    if turned.sum() >= 10 and (beams >= OPEN_BEAMS / 3 or n_beyond >= MIN_BEYOND):
+    if turned.sum() >= 10 and (beams >= p.open_beams / 3 or n_beyond >= p.min_beyond):
         return "open", 0.7
     # furniture before the gap hides its lower part, and above it the beams went on with no
     # return: a door or a dark gap, it cannot tell (a gap hidden all the way up is no door)
     low = float(np.mean(zbuf.blocked(_targets(w, s0, s1, 0.3, 1.2), margin=0.12)))
     top = _targets(w, s0, s1, 1.5, DOOR_TOP_M)
-    if low >= HIDDEN_SHARE and float(np.mean(zbuf.blocked(top, margin=0.12))) < HIDDEN_SHARE \
-            and _through(zbuf, w, s0, s1, 1.5, DOOR_TOP_M) >= OPEN_BEAMS:
+    if low >= p.hidden_share and float(np.mean(zbuf.blocked(top, margin=0.12))) < p.hidden_share \
+            and _through(zbuf, w, s0, s1, 1.5, DOOR_TOP_M) >= p.open_beams:
         return "unknown", 0.3
     return None, 0.0

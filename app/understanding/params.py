@@ -39,10 +39,54 @@ class FloorHazardParams:
 
 
 @dataclass(frozen=True)
+class OpeningParams:
+    """Doors in the wall lines (``openings.py``): a door only on evidence."""
+
+    door_width_min_m: float = _rng(0.3, 3)         # a door's gap is at least this wide ...
+    door_width_max_m: float = _rng(0.3, 5)         # ... and at most this wide
+    door_gap_top_m: float = _rng(1, 3)             # ... and reaches at least this high
+    max_range_m: float = _rng(1, 100)              # doors are looked for this close
+    in_plane_m: float = _rng(0.001, 0.2)           # a bin this close to the face is wall ...
+    in_plane_max_m: float = _rng(0.001, 0.3)       # ... or twice a rough face's spread, to this
+    face_bin_m: float = _rng(0.05, 5)              # the face is followed in stretches this long
+    lintel_m: float = _rng(0.5, 5)                 # ... from its returns above this height
+    beyond_m: float = _rng(0.01, 2)                # a return this far behind the face: seen through
+    open_beams: float = _rng(0, 1)                 # share of a gap's columns beams went through
+    min_beyond: int = _rng(1, 10000)               # ... or this many returns beyond it ...
+    min_beyond_span_m: float = _rng(0, 3)          # ... reached through this much of its height
+    hidden_share: float = _rng(0, 1)               # share hidden below: a possible door
+
+
+@dataclass(frozen=True)
+class ObjectParams:
+    """Objects as they stand, their classes and the hazards they make (``objects.py``)."""
+
+    stand_radius_m: float = _rng(0, 2)             # returns this near the foot: stand, feet
+    low_obstacle_m: float = _rng(0.05, 1.5)        # an object under this trips (knee height)
+    overhang_min_m: float = _rng(0.3, 3)           # an underside this high ...
+    overhang_max_m: float = _rng(0.3, 3)           # ... to this high: an overhang
+    hanging_m: float = _rng(0.1, 3)                # an underside this high: class unknown
+    leg_m: float = _rng(0.01, 1)                   # a leg, a panel, a top's edge is this thin
+    table_top_min_m: float = _rng(0.1, 2)          # table tops are this high ...
+    table_top_max_m: float = _rng(0.1, 2)          # ... to this high
+    table_length_max_m: float = _rng(0.3, 10)      # the longest table top ...
+    table_width_max_m: float = _rng(0.3, 10)       # ... and the widest
+    bed_length_m: float = _rng(0.5, 5)             # a bed is at least this long ...
+    bed_width_m: float = _rng(0.3, 5)              # ... and this wide
+    tall_part_m: float = _rng(0.1, 3)              # above this: a headboard, a sofa's back
+    wardrobe_height_m: float = _rng(0.5, 5)        # a cabinet this high ...
+    wardrobe_length_m: float = _rng(0.3, 5)        # ... or this long is a wardrobe
+    nightstand_sides: float = _rng(0, 1)           # share of a night stand's returns on sides
+    nightstand_cover: float = _rng(0, 1)           # ... and how much of its length they cover
+
+
+@dataclass(frozen=True)
 class DetectorParams:
     """Every detector's parameter group, as ``analysis.detectors`` in the configuration."""
 
     floor_hazards: FloorHazardParams
+    openings: OpeningParams
+    objects: ObjectParams
 
 
 def detector_params(cfg: AnalysisConfig) -> DetectorParams:

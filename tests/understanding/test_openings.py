@@ -6,6 +6,7 @@ import numpy as np
 
 from app.analysis.walls import WallSegment, merge_parallel, wall_segments
 from app.understanding import openings
+from app.understanding.params import detector_params
 from tests.understanding.test_understanding import model_of
 
 DOOR = {"type": "door", "wall": 1, "at": 3.0, "width": 0.9, "state": "open", "swing": "out"}
@@ -55,13 +56,16 @@ def test_a_shelf_front_before_a_wall_is_not_merged_into_it():
     assert [w.planes for w in walls] == [(0,)]
 
 
-def test_the_face_is_followed_where_a_real_wall_bends():
+def test_the_face_is_followed_where_a_real_wall_bends(config):
+    p = detector_params(config.analysis).openings
     s = np.linspace(-2.0, 2.0, 4000)
     z = np.tile(np.linspace(0.2, 2.6, 8), 500)
     bend = 0.05 * np.sin(s)                          # up to 4 cm off its fitted line
-    face = openings._face(s, bend, z)
+    face = openings._face(s, bend, z, p)
     assert np.max(np.abs(face - bend)) < 0.012
-    assert openings._in_plane(bend - face) <= openings.IN_PLANE_MAX_M
+    assert openings._in_plane(bend - face, p) == p.in_plane_m   # followed: a smooth face
+    rough = bend + np.random.default_rng(1).normal(0, 0.02, len(s))
+    assert p.in_plane_m < openings._in_plane(rough, p) <= p.in_plane_max_m
 
 
 def test_beams_cross_the_wall_where_they_went_through():

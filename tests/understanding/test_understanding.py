@@ -103,10 +103,17 @@ def test_a_cable_across_the_floor_is_a_low_obstacle():
     assert cables[0]["height"] < 0.05
 
 
-def test_a_table_is_an_overhang():
+def test_a_table_is_the_table_not_an_overhang():
     m = model_of(objects=[{"class": "table", "position": [3.2, 3.4], "yaw": 60}])
+    assert [o["class"] for o in m["objects"]] == ["table"]
+    assert not [h for h in m["hazards"] if h["type"] == "overhang"]
+
+
+def test_a_shelf_hung_at_chest_height_is_an_overhang():
+    m = model_of(objects=[{"class": "shelf", "position": [3.2, 3.4], "size": [0.8, 0.3, 0.4],
+                           "elevation": 1.3, "yaw": 60}])
     h = only(m, "overhang")
-    assert abs(h["height"] - 0.74) < 0.05
+    assert abs(h["height"] - 1.3) < 0.05                 # the height of its underside
 
 
 def test_an_empty_room_has_no_hazards():

@@ -1,0 +1,131 @@
+"""Objects as they stand: one item per physical thing, classes only when sure, no overhang
+that the cane finds (the rules of ``objects.py``)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from app.understanding import objects as ob
+from app.understanding.params import detector_params
+from tests.conftest import analysis, scene_path
+from tests.understanding.test_understanding import model_of
+
+BASE = ob.Shape(length=1.0, width=0.5, height=0.5, top_share=0.5, mid_share=0.5, levels=1,
+                seat=False, hollow=False, round=False, mid_width=0.5, head_ratio=1.0)
+
+
+@pytest.fixture(scope="module")
+def p(config):
+    return detector_params(config.analysis).objects
+
+
+def test_a_bed_has_a_flat_top_and_its_headboard_across_one_end(p):
+    bed = replace(BASE, length=2.0, width=1.4, height=0.9, tall_along=0.1, tall_across=0.9)
+    assert ob.classify(bed, p=p)[0] == "bed"
+    assert ob.classify(replace(bed, height=0.6, tall_across=0.0), p=p)[0] == "bed"
+    # a sofa's back runs along its length: a sofa, not a bed
+    sofa = replace(bed, width=0.9, height=0.85, tall_along=0.95, tall_across=0.2)
+    assert ob.classify(sofa, p=p)[0] == "sofa"
+    # a big table top at table height, no headboard: a table
+    table = replace(bed, height=0.74, tall_across=0.0, mid_share=0.2)
+    assert ob.classify(table, p=p)[0] == "table"
+
+
+def test_a_wardrobe_only_when_higher_or_longer_than_any_cupboard(p):
+    cabinet = replace(BASE, length=1.2, width=0.6, height=1.95, mid_share=0.8)
+    assert ob.classify(cabinet, p=p)[0] == "cupboard"
+    assert ob.classify(replace(cabinet, height=2.2), p=p)[0] == "wardrobe"
+    assert ob.classify(replace(cabinet, length=1.8), p=p)[0] == "wardrobe"
+
+
+def test_a_night_stand_has_solid_sides_a_side_table_legs(p):
+    stand = replace(BASE, length=0.45, width=0.4, height=0.55, top_share=0.45, mid_share=0.35,
+                    mid_cover=0.95)
+    assert ob.classify(stand, p=p)[0] == "nightstand"
+    assert ob.classify(replace(stand, mid_cover=0.3), p=p)[0] != "nightstand"
+
+
+def test_a_thing_seen_only_from_above_is_an_object(p):
+    top_only = replace(BASE, length=0.5, width=0.4, height=0.55, bottom=0.5, mid_share=0.0)
+    assert ob.classify(top_only, p=p) == ("unknown", 0.3)
+
+
+def test_what_hangs_has_no_guessed_class_and_is_an_overhang(p):
+    sign = replace(BASE, length=0.8, width=0.05, height=1.9, bottom=1.5)
+    assert ob.classify(sign, p=p)[0] == "unknown"
+    corners = np.array([[2.0, -0.4], [2.8, -0.4], [2.8, 0.4], [2.0, 0.4]])
+    members = np.column_stack([np.repeat(corners, 5, axis=0), np.full(20, 1.6)])
+    _, hazards = ob._object_item(members, sign, p)
+    assert [h[0] for h in hazards] == ["overhang"] and abs(hazards[0][2] - 1.5) < 1e-9
+    # a table top at 74 cm is found by the cane: no overhang
+    table = replace(BASE, length=1.4, width=0.8, height=0.74, top_share=0.6, mid_share=0.2)
+    _, hazards = ob._object_item(members, table, p)
+    assert "overhang" not in [h[0] for h in hazards]
+
+
+def _post(x: float, y: float, top: float, n: int = 30) -> np.ndarray:
+    z = np.linspace(0.06, top, n)
+    return np.column_stack([np.full(n, x), np.full(n, y), z])
+
+
+def _labelled(pieces: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The grid labels, cells and points of pieces that are each their own cluster."""
+    obj = np.vstack(pieces)
+    lo = obj[:, :2].min(axis=0)
+    ij = np.floor((obj[:, :2] - lo) / ob.CELL_M).astype(np.int64)
+    labels = np.full(tuple(ij.max(axis=0) + 1), -1)
+    for k, piece in enumerate(pieces):
+        start = sum(len(q) for q in pieces[:k])
+        cells = ij[start:start + len(piece)]
+        labels[cells[:, 0], cells[:, 1]] = k
+    return labels, ij, obj
+
+
+def test_a_table_top_edge_and_its_legs_are_one_table_a_chair_stays_apart(p):
+    y = np.linspace(-0.4, 0.4, 40)
+    edge = np.column_stack([np.full(40, 1.5), y, np.full(40, 0.73)])
+    legs = [_post(2.85, -0.35, 0.66), _post(2.85, 0.35, 0.66)]
+    gx, gy = np.meshgrid(np.linspace(2.0, 2.45, 10), np.linspace(-1.2, -0.75, 10))
+    chair = np.column_stack([gx.ravel(), gy.ravel(), np.full(100, 0.46)])
+    chair = np.vstack([chair, np.column_stack([np.full(20, 2.0), np.linspace(-1.2, -0.75, 20),
+                                               np.full(20, 0.85)])])
+    labels, ij, obj = _labelled([edge, *legs, chair])
+    joined, tables = ob._join_tables(labels, 4, ij, obj, p)
+    lab = joined[ij[:, 0], ij[:, 1]]
+    n_edge, n_leg = len(edge), len(legs[0])
+    assert len(set(lab[:n_edge + 2 * n_leg])) == 1            # edge and legs: one
+    assert lab[0] in tables
+    assert lab[-1] != lab[0] and lab[-1] not in tables        # the chair is its own
+
+
+def test_posts_without_a_top_stay_apart(p):
+    labels, ij, obj = _labelled([_post(1.0, 0.0, 0.7), _post(1.6, 0.0, 0.7)])
+    joined, tables = ob._join_tables(labels, 2, ij, obj, p)
+    assert len(set(joined[ij[:, 0], ij[:, 1]])) == 2 and tables == set()
+
+
+def test_the_seminar_rooms_table_is_one_item():
+    m = analysis(scene_path("seminar_room")).model
+    classes = sorted(o["class"] for o in m["objects"])
+    assert classes == ["bin", "chair", "chair", "cupboard", "table"], classes
+    table = next(o for o in m["objects"] if o["class"] == "table")
+    assert abs(table["size"][0] - 1.4) < 0.15 and abs(table["size"][1] - 0.8) < 0.15
+    assert not [h for h in m["hazards"] if h["type"] == "overhang"]
+
+
+def test_a_bed_and_its_night_stand_are_two_items():
+    m = model_of(objects=[{"class": "bed", "position": [3.5, 4.0], "size": [2.0, 1.4, 0.55],
+                           "yaw": 90},
+                          {"class": "nightstand", "position": [4.47, 5.2],
+                           "size": [0.45, 0.4, 0.55]}])
+    assert len(m["objects"]) == 2
+    assert [o["class"] for o in m["objects"]].count("bed") == 1
+
+
+def test_nothing_at_the_users_feet_is_an_obstacle():
+    m = model_of(objects=[{"class": "box", "position": [1.25, 3.0], "size": [0.2, 0.2, 0.3]}])
+    assert m["objects"] == []
+    assert not [h for h in m["hazards"] if h["type"] == "low_obstacle"]
