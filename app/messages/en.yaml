@@ -88,6 +88,7 @@ door:
   open: Open door
   closed: Closed door
   unknown: Door
+  possible: Possibly a door
 window: Window
 width: "{distance} wide"
 sill: "sill {distance} high"

@@ -77,6 +77,7 @@ door:
   open: Puerta abierta
   closed: Puerta cerrada
   unknown: Puerta
+  possible: Posible puerta
 window: Ventana
 width: "{distance} de ancho"
 sill: "alféizar a {distance}"

@@ -77,6 +77,7 @@ door:
   open: Åpen dør
   closed: Lukket dør
   unknown: Dør
+  possible: Mulig dør
 window: Vindu
 width: "{distance} bred"
 sill: "karm {distance} over gulvet"

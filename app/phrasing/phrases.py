@@ -304,10 +304,15 @@ class Phraser:
 
     def door(self, item: Mapping[str, Any], index: int | None = None,
              total: int | None = None) -> str:
-        """A door with its state: "Open door, 4 metres, 10 o'clock"."""
+        """A door with its state: "Open door, 4 metres, 10 o'clock"; a gap the analysis could
+        not see into (``possible``) is "Possibly a door"."""
+        return self._finish([self._door_word(item), *self._where(item)], index, total)
+
+    def _door_word(self, item: Mapping[str, Any]) -> str:
+        if item.get("possible"):
+            return self.message("door.possible")
         state = item.get("state", "unknown")
-        word = self.message(f"door.{state if state in DOOR_STATES else 'unknown'}")
-        return self._finish([word, *self._where(item)], index, total)
+        return self.message(f"door.{state if state in DOOR_STATES else 'unknown'}")
 
     def window(self, item: Mapping[str, Any], index: int | None = None,
                total: int | None = None) -> str:
@@ -345,8 +350,7 @@ class Phraser:
             cls = item.get("class", "unknown")
             return self.message(f"object.{cls if cls in OBJECT_CLASSES else 'unknown'}")
         if kind == "door":
-            state = item.get("state", "unknown")
-            return self.message(f"door.{state if state in DOOR_STATES else 'unknown'}")
+            return self._door_word(item)
         return self.message(kind)
 
     def item(self, item: Mapping[str, Any], index: int | None = None,
