@@ -138,6 +138,7 @@ class ConsoleConfig:
     scan_retries: int = _rng(0, 10)
     rate_step_wpm: int = _rng(1, 100)
     history_size: int = _rng(1, 100000)
+    wrap_cue: Literal["words", "short"] = "words"
 
 
 @dataclass(frozen=True)

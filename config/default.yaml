@@ -268,7 +268,10 @@ console:
   rate_step_wpm: 25
   # Messages the console keeps for r (repeat) and R (read back the history).
   history_size: 200
-  # The key map: key name -> action.
+  # Browsing past the last item wraps to the first: "words" says "No next hazard. Top",
+  # "short" only "Top" (Shift: "Bottom").
+  wrap_cue: words
+  # The key map: key name -> action (an unknown action is an error at start, exit status 2).
   keys:
     s: scan
     h: next_hazard
@@ -287,12 +290,20 @@ console:
     "4": level_4
     "5": level_5
     "6": level_6
+    "!": previous_level_1
+    "@": previous_level_2
+    "#": previous_level_3
+    "$": previous_level_4
+    "%": previous_level_5
+    "^": previous_level_6
     e: elements_list
     enter: details
     space: around_me
     a: ahead
     r: repeat
     R: history
+    pageup: history
+    pagedown: history_forward
     escape: stop_speech
     "+": faster
     "-": slower

@@ -15,5 +15,5 @@ steps:
   - walk: {forward: 1.0}
   - walk: {forward: 1.0}
   - expect: {not_said: ["bump", "fall"], collisions: 0}
-  - key: d
+  - key: enter
   - expect: {said: "open door"}

@@ -31,12 +31,14 @@ class Announcement:
         priority: the speech priority it was given.
         t: the announcer's clock when it was announced.
         lines: the printed lines (one, unless it came from :meth:`Announcer.announce_lines`).
+        tag: what the action that said it calls it (``around_me``), or "".
     """
 
     text: str
     priority: str
     t: float
     lines: tuple[str, ...]
+    tag: str = ""
 
 
 def print_line(line: str) -> None:
@@ -78,22 +80,25 @@ class Announcer:
         self._lock = threading.RLock()
         self.history: deque[Announcement] = deque(maxlen=history_size)
 
-    def announce(self, text: str, priority: Priority = "info", *,
-                 remember: bool = True) -> Announcement:
+    def announce(self, text: str, priority: Priority = "info", *, remember: bool = True,
+                 still_true: Callable[[], bool] | None = None) -> Announcement:
         """Print and say one line.
 
         Args:
             text: the message, already phrased (from the catalogue).
             priority: the speech priority (``urgent`` for hazards, ``browse`` for keys ...).
             remember: keep it in the history (False for repeats and read-backs).
+            still_true: asked just before it is spoken; false drops it (a progress message
+                whose scan is over is stale).
 
         Returns:
             The announcement.
         """
-        return self.announce_lines([text], priority, remember=remember)
+        return self.announce_lines([text], priority, remember=remember, still_true=still_true)
 
     def announce_lines(self, lines: Sequence[str], priority: Priority = "browse", *,
-                       remember: bool = True) -> Announcement:
+                       remember: bool = True, still_true: Callable[[], bool] | None = None,
+                       tag: str = "") -> Announcement:
         """Print several lines, each its own line, and say them as one utterance.
 
         One utterance, so that a later line cannot replace an earlier one in the speech queue
@@ -103,6 +108,8 @@ class Announcer:
             lines: the lines, in reading order.
             priority: the speech priority.
             remember: keep it in the history.
+            still_true: see :meth:`announce`.
+            tag: what to call it (see :attr:`Announcement.tag`).
 
         Returns:
             The announcement.
@@ -110,14 +117,17 @@ class Announcer:
         lines = tuple(line for line in lines if line)
         text = self._join.join(line.rstrip(".") for line in lines) if len(lines) > 1 else (
             lines[0] if lines else "")
-        item = Announcement(text, priority, self._clock(), lines)
+        item = Announcement(text, priority, self._clock(), lines, tag)
         with self._lock:
             if self._print:
                 for line in lines:
                     self._printer(line)
             if self._speak and text:
                 assert self.speaker is not None
-                self.speaker.say(text, priority)
+                if still_true is None:
+                    self.speaker.say(text, priority)
+                else:
+                    self.speaker.say(text, priority, still_true=still_true)
             if remember and text:
                 self.history.append(item)
         return item
@@ -128,7 +138,19 @@ class Announcer:
         with self._lock:
             return self.history[-1] if self.history else None
 
+    @property
+    def speaks(self) -> bool:
+        """This announcer speaks (not screen-reader mode, and there is a speaker)."""
+        return self._speak
+
     def stop(self) -> None:
         """Stop speaking now and drop what is queued (Escape)."""
         if self.speaker is not None:
             self.speaker.stop()
+
+    def hush(self) -> None:
+        """Cut off information speech (what is speaking and what is queued) for a key the
+        user pressed; warnings and urgent warnings go on."""
+        hush = getattr(self.speaker, "hush", None)
+        if hush is not None:
+            hush()

@@ -53,6 +53,14 @@ def bearing(item: Mapping[str, Any]) -> float:
     return math.degrees(math.atan2(p[1], p[0])) if p is not None else 0.0
 
 
+def point_of(item: Mapping[str, Any]) -> tuple[float, float] | None:
+    """Where an item is on the floor, user frame: its ``position`` or ``center``, a wall's
+    point nearest to the user; None when it has none."""
+    from app.routes.plan import target_point
+
+    return target_point(item)
+
+
 def items_of(model: Mapping[str, Any] | None, kind: str) -> list[Item]:
     """The items of one kind, in browsing order.
 

@@ -2,8 +2,10 @@
 
 The user carries the scanner; a step moves the scanner's pose in the scene, and the scene is
 then rescanned from there. Before a step, horizontal rays are cast from the user's body in the
-walking direction at a few heights (ankle to head) and a body's width apart: anything nearer
-than the step plus the body radius is a collision and the step does not happen. A step whose
+walking direction at a few heights (ankle to head) and a body's width apart, and vertical rays
+down from head height over the ground the body sweeps (a table top or a shelf the horizontal
+rays pass under or over): anything nearer than the step plus the body radius is a collision
+at its height and the step does not happen. A step whose
 new floor is more than :data:`FALL_DROP_M` lower (or that enters a stairs-down or drop-off
 region) is a fall: it is reported and the user stays where they were, so a trial can go on.
 """
@@ -24,6 +26,13 @@ from app.sim.simulator import Simulator, pose_matrix
 
 RAY_HEIGHTS_M = (0.1, 0.5, 1.0, 1.6)
 """Heights above the user's floor of the collision rays: ankle, knee, hip, head."""
+HEAD_M = 1.8
+"""The top of the walking body: vertical rays start this high above the user's floor."""
+LOW_HIT_M = 0.05
+"""A vertical ray's hit lower than this above the floor (a cable) is not a collision."""
+SWEEP_STEP_M = 0.05
+"""Spacing of the vertical rays over the swept ground."""
+GROUND_LABELS = ("floor", "ceiling", "stairs", "step", "ramp", "drop_off", "cable")
 FALL_DROP_M = 0.1
 """A floor this much lower under the next step is a fall."""
 FALL_REGIONS = ("stairs_down", "drop_off")
@@ -42,6 +51,8 @@ class StepResult:
         position: the user's position in the scene after it, metres.
         heading: the user's heading after it, degrees (counter-clockwise from the scene's x).
         distance: for a bump, how far away the thing was, metres.
+        height: for a bump into something the body walks into at one height (a table top,
+            a shelf), how high above the floor, metres; else None.
     """
 
     kind: Literal["moved", "turned", "bump", "fall"]
@@ -49,6 +60,7 @@ class StepResult:
     position: tuple[float, float]
     heading: float
     distance: float | None = None
+    height: float | None = None
 
 
 class Walker:
@@ -85,6 +97,10 @@ class Walker:
         self.pose = dataclasses.replace(self.pose, position=position, yaw=heading,
                                         height=height)
         self.sim = self._base.with_pose(self.pose)
+
+    def place(self, position: tuple[float, float], heading: float) -> None:
+        """Put the user at ``position`` facing ``heading`` (a trial's or a test's start)."""
+        self._set_pose((float(position[0]), float(position[1])), float(heading))
 
     def to_world(self, point: tuple[float, float] | list[float]) -> tuple[float, float]:
         """A user-frame floor point (x ahead, y left) as scene coordinates."""
@@ -142,6 +158,43 @@ class Walker:
                 best = (label, rng)
         return best
 
+    def overhead(self, distance: float, forward: bool = True) -> tuple[str, float, float] | None:
+        """The nearest thing the body would walk into over the ground it sweeps, or None.
+
+        Vertical rays are cast down from :data:`HEAD_M` above the floor over the rectangle
+        the body sweeps walking ``distance`` metres (its width, from its centre to its front);
+        a hit above :data:`LOW_HIT_M` that is not the ground is in the way.
+
+        Returns:
+            ``(label, metres ahead, height above the floor)`` of the nearest one.
+        """
+        h = math.radians(self.heading + (0.0 if forward else 180.0))
+        d = np.array([math.cos(h), math.sin(h)])
+        side = np.array([-d[1], d[0]])
+        r = self.body_radius_m
+        along = np.arange(0.0, distance + r + 1e-9, SWEEP_STEP_M)
+        across = np.linspace(-r, r, 7)
+        a, c = np.meshgrid(along, across)
+        px, py = self.position
+        xy = np.array([px, py]) + a.ravel()[:, None] * d + c.ravel()[:, None] * side
+        floor = self.floor_height(self.position)
+        origins = np.column_stack([xy, np.full(len(xy), floor + HEAD_M)])
+        directions = np.tile([0.0, 0.0, -1.0], (len(origins), 1))
+        rot, trans = pose_matrix(self.pose)
+        ranges, part = self.sim.cast((origins - trans) @ rot, directions @ rot)
+        best: tuple[str, float, float] | None = None
+        for k, (rng, idx) in enumerate(zip(ranges.tolist(), part.tolist(), strict=True)):
+            if not math.isfinite(rng) or idx >= len(self.sim.parts):
+                continue
+            label = self.sim.parts[idx].label
+            height = HEAD_M - rng
+            if label in GROUND_LABELS or height < LOW_HIT_M:
+                continue
+            ahead = float(a.ravel()[k])
+            if best is None or ahead < best[1]:
+                best = (label, ahead, height)
+        return best
+
     def step(self, distance: float) -> StepResult:
         """Walk ``distance`` metres along the heading (negative: backwards).
 
@@ -150,6 +203,10 @@ class Walker:
         """
         forward = distance >= 0
         hit = self.obstacle(abs(distance), forward)
+        above = self.overhead(abs(distance), forward)
+        if above is not None and (hit is None or above[1] < hit[1] - 0.1):
+            return StepResult("bump", above[0], self.position, self.heading, above[1],
+                              above[2])
         if hit is not None:
             return StepResult("bump", hit[0], self.position, self.heading, hit[1])
         h = math.radians(self.heading)

@@ -154,6 +154,8 @@ console:
   nothing_to_repeat: Nothing to repeat
   history: {one: "History, {n} message", other: "History, {n} messages"}
   rate: "Speech rate {n} words per minute"
+  rate_saved: "Speech rate {n} words per minute, saved"
+  rate_not_saved: "Speech rate {n} words per minute, not saved: your settings file cannot be written"
   help: {one: "Help, {n} key", other: "Help, {n} keys"}
   key_line: "{keyname}: {action}"
   learn_on: "Learn mode: press a key to hear what it does"
@@ -285,3 +287,53 @@ analyze:
   ceiling: "Ceiling {distance} above the floor"
   timing: "{points} points, {downsampled} after downsampling, analysed in {ms} milliseconds"
   kind: {floor: level floor, ramp: a ramp, ground: ground outdoors}
+
+# Walking in a simulated scene (app/console): warnings before a bump or a fall, guidance
+# that re-plans.
+walking:
+  stop: Stop
+  obstacle: Obstacle
+  obstacle_ahead: "{what} ahead, {distance}"
+  floor_unseen: I cannot see the floor ahead
+  step_refused: "I cannot see the floor ahead; the step is refused"
+  bump_at: "Bump: {what}, at {height}"
+  blocked: "Blocked: {what}"
+
+# Browsing as NVDA and Orca do (app/console): wrapping, history line by line, list types.
+browsing:
+  top: Top
+  bottom: Bottom
+  no_next:
+    hazard: No next hazard
+    door: No next door
+    window: No next window
+    wall: No next wall
+    object: No next object
+    item: No next item at this level
+  no_previous:
+    hazard: No previous hazard
+    door: No previous door
+    window: No previous window
+    wall: No previous wall
+    object: No previous object
+    item: No previous item at this level
+  learn_off: Learn mode off
+  history_line: "{text}, {index} of {total}"
+  history_top: Oldest message
+  history_end: Newest message
+  list_type: {one: "{type}: {n} item", other: "{type}: {n} items"}
+  types:
+    all: All
+    hazard: Hazards
+    door: Doors
+    window: Windows
+    wall: Walls
+    object: Objects
+  action:
+    previous_level_1: previous drop or stairs
+    previous_level_2: previous step or ramp
+    previous_level_3: previous low obstacle or overhang
+    previous_level_4: previous door or window
+    previous_level_5: previous wall, by level
+    previous_level_6: previous object, by level
+    history_forward: next line of the history

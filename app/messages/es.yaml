@@ -140,6 +140,8 @@ console:
   nothing_to_repeat: Nada que repetir
   history: {one: "Historial, {n} mensaje", other: "Historial, {n} mensajes"}
   rate: "Velocidad de voz {n} palabras por minuto"
+  rate_saved: "Velocidad de voz {n} palabras por minuto, guardada"
+  rate_not_saved: "Velocidad de voz {n} palabras por minuto, no guardada: no se puede escribir su archivo de ajustes"
   help: {one: "Ayuda, {n} tecla", other: "Ayuda, {n} teclas"}
   key_line: "{keyname}: {action}"
   learn_on: "Modo aprendizaje: pulse una tecla para oír qué hace"
@@ -326,3 +328,52 @@ scenes:
       Dos habitaciones una al lado de la otra, de 10 por 5 metros en total, unidas por un paso
       en la pared que las separa, a 4 metros delante. Una mesa en la habitación del fondo y una
       silla en esta.
+
+# Caminar en una escena simulada (app/console).
+walking:
+  stop: Alto
+  obstacle: Obstáculo
+  obstacle_ahead: "{what} delante, {distance}"
+  floor_unseen: No veo el suelo delante
+  step_refused: "No veo el suelo delante; no se da el paso"
+  bump_at: "Choque: {what}, a {height}"
+  blocked: "Bloqueado: {what}"
+
+# Navegar como NVDA y Orca (app/console).
+browsing:
+  top: Principio
+  bottom: Final
+  no_next:
+    hazard: No hay más peligros
+    door: No hay más puertas
+    window: No hay más ventanas
+    wall: No hay más paredes
+    object: No hay más objetos
+    item: No hay más elementos en este nivel
+  no_previous:
+    hazard: No hay peligros anteriores
+    door: No hay puertas anteriores
+    window: No hay ventanas anteriores
+    wall: No hay paredes anteriores
+    object: No hay objetos anteriores
+    item: No hay elementos anteriores en este nivel
+  learn_off: Modo aprendizaje desactivado
+  history_line: "{text}, {index} de {total}"
+  history_top: Mensaje más antiguo
+  history_end: Mensaje más reciente
+  list_type: {one: "{type}: {n} elemento", other: "{type}: {n} elementos"}
+  types:
+    all: Todo
+    hazard: Peligros
+    door: Puertas
+    window: Ventanas
+    wall: Paredes
+    object: Objetos
+  action:
+    previous_level_1: caída o escalera anterior
+    previous_level_2: escalón o rampa anterior
+    previous_level_3: obstáculo bajo o saliente anterior
+    previous_level_4: puerta o ventana anterior
+    previous_level_5: pared anterior, por nivel
+    previous_level_6: objeto anterior, por nivel
+    history_forward: siguiente línea del historial

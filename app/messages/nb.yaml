@@ -140,6 +140,8 @@ console:
   nothing_to_repeat: Ingenting å gjenta
   history: {one: "Historikk, {n} melding", other: "Historikk, {n} meldinger"}
   rate: "Talehastighet {n} ord i minuttet"
+  rate_saved: "Talehastighet {n} ord i minuttet, lagret"
+  rate_not_saved: "Talehastighet {n} ord i minuttet, ikke lagret: innstillingsfilen kan ikke skrives"
   help: {one: "Hjelp, {n} tast", other: "Hjelp, {n} taster"}
   key_line: "{keyname}: {action}"
   learn_on: "Læremodus: trykk en tast for å høre hva den gjør"
@@ -321,3 +323,52 @@ scenes:
     description: >-
       To rom side om side, 10 ganger 5 meter til sammen, forbundet med en døråpning i veggen
       mellom dem, 4 meter foran. Et bord i det innerste rommet og en stol i dette.
+
+# Gå i en simulert scene (app/console).
+walking:
+  stop: Stopp
+  obstacle: Hindring
+  obstacle_ahead: "{what} foran, {distance}"
+  floor_unseen: Jeg ser ikke gulvet foran
+  step_refused: "Jeg ser ikke gulvet foran; steget blir ikke tatt"
+  bump_at: "Kollisjon: {what}, i {height} høyde"
+  blocked: "Sperret: {what}"
+
+# Bla som i NVDA og Orca (app/console).
+browsing:
+  top: Toppen
+  bottom: Bunnen
+  no_next:
+    hazard: Ingen neste fare
+    door: Ingen neste dør
+    window: Ikke noe neste vindu
+    wall: Ingen neste vegg
+    object: Ingen neste gjenstand
+    item: Ikke mer på dette nivået
+  no_previous:
+    hazard: Ingen forrige fare
+    door: Ingen forrige dør
+    window: Ikke noe forrige vindu
+    wall: Ingen forrige vegg
+    object: Ingen forrige gjenstand
+    item: Ikke noe før på dette nivået
+  learn_off: Læremodus av
+  history_line: "{text}, {index} av {total}"
+  history_top: Eldste melding
+  history_end: Nyeste melding
+  list_type: {one: "{type}: {n} element", other: "{type}: {n} elementer"}
+  types:
+    all: Alle
+    hazard: Farer
+    door: Dører
+    window: Vinduer
+    wall: Vegger
+    object: Gjenstander
+  action:
+    previous_level_1: forrige fall eller trapp
+    previous_level_2: forrige trinn eller rampe
+    previous_level_3: forrige lave hindring eller overheng
+    previous_level_4: forrige dør eller vindu
+    previous_level_5: forrige vegg, etter nivå
+    previous_level_6: forrige gjenstand, etter nivå
+    history_forward: neste linje i historikken

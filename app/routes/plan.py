@@ -213,8 +213,7 @@ class Planner:
         # What the scan saw of a thing is its near face; the unseen cells just behind it are
         # taken as part of it (a person or a chair is deeper than one cell).
         obstacle = cells == OBSTACLE
-        shadow = (cells == UNKNOWN) & (distance_to(obstacle, res, SHADOW_M) <= SHADOW_M) \
-            & (self._from_start > cfg.start_radius_m)
+        shadow = (cells == UNKNOWN) & (distance_to(obstacle, res, SHADOW_M) <= SHADOW_M)
         self._obstacle = obstacle | shadow
         self._gaps = sampling_gaps(cells) & ~shadow
         self._obstacle_dist = distance_to(self._obstacle, res, cfg.clearance_m + res + INFLATE_M)
@@ -249,7 +248,9 @@ class Planner:
         rank[cells == HAZARD] = RANK_HAZARD
         cost = np.ones(cells.shape, dtype=np.float64)
         cost[near_hazard] = NEAR_HAZARD_COST
-        cost[unknown] = cfg.unknown_penalty
+        # unseen is unknown, never floor: the start area's unknown cells cost as much, but the
+        # route is not said to cross unmapped floor for them (every way out crosses them)
+        cost[(cells == UNKNOWN) & ~self._gaps] = cfg.unknown_penalty
         cost[cells == HAZARD] = cfg.hazard_penalty
         cost[self._gaps & (cells == UNKNOWN)] *= 1.05
         cost[self._obstacle_dist < need + INFLATE_M] *= INFLATE_COST
@@ -262,6 +263,30 @@ class Planner:
         layers = _Layers(rank, cost, points, need)
         self._layers[clearance_m] = layers
         return layers
+
+    def blocked(self, points: Sequence[Sequence[float]],
+                margin_m: float | None = None) -> tuple[float, float] | None:
+        """The first point of the polyline ``points`` (user frame) that passes nearer than
+        ``margin_m`` (default: half the clearance) to an obstacle cell, or None.
+
+        The console asks it of the rest of a route after each step: an obstacle on the way
+        (or a place the user bumped into) means planning again.
+        """
+        margin = self.cfg.clearance_m * NARROW_FACTOR if margin_m is None else margin_m
+        res = self.map.resolution
+        for a, b in itertools.pairwise(points):
+            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            n = max(2, int(math.ceil(length / (res / 2.0))) + 1)
+            t = np.linspace(0.0, 1.0, n)
+            pts = np.stack([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])], axis=1)
+            row, col = self.map.cell_of(pts)
+            ok = self.map.inside(row, col)
+            near = np.zeros(len(pts), dtype=bool)
+            near[ok] = self._obstacle_dist[row[ok], col[ok]] < margin + res / 2.0
+            if near.any():
+                k = int(np.argmax(near))
+                return (float(pts[k, 0]), float(pts[k, 1]))
+        return None
 
     # -- planning -------------------------------------------------------------------------
 

@@ -200,6 +200,22 @@ class SpeechQueue:
             current.interrupted = True
         return current, dropped
 
+    def hush(self, keep: tuple[str, ...] = ("urgent", "warning")) -> tuple[Message | None,
+                                                                          list[Message]]:
+        """Drop what is queued and cut off what is speaking, except the ``keep`` priorities
+        (a key the user pressed cuts information speech, never a warning).
+
+        Returns:
+            The message to cut off (or None) and the queued ones dropped.
+        """
+        dropped = [m for m in self.pending if m.priority not in keep]
+        self.pending = [m for m in self.pending if m.priority in keep]
+        current = self.current
+        if current is None or current.priority in keep:
+            return None, dropped
+        current.interrupted = True
+        return current, dropped
+
     @property
     def idle(self) -> bool:
         """Nothing speaking and nothing queued."""

@@ -76,7 +76,10 @@ def make_model(*, hazards: bool = True, floor: bool = True) -> dict[str, Any]:
                    "points": 500} if floor else None),
         "ceiling": None, "planes": [], "walls": walls, "doors": doors, "windows": windows,
         "hazards": hz, "objects": objects,
-        "grid": {"resolution": 0.1, "origin": [-1.0, -1.0], "rows": ["..", ".."]},
+        # seen floor all over the room when there is a floor (the floor ahead is seen)
+        "grid": ({"resolution": 0.1, "origin": [-2.0, -2.5], "rows": ["." * 50] * 45}
+                 if floor else {"resolution": 0.1, "origin": [-1.0, -1.0],
+                                "rows": ["??", "??"]}),
         "timings_ms": {"total": 1.0}, "stats": {"input_points": 1000,
                                                 "downsampled_points": 500},
     }

@@ -118,13 +118,13 @@ def test_an_urgent_warning_cuts_off_a_long_description(harness, make_model, wait
     h = harness(models=[quiet, danger], seconds_per_word=0.08)
     h.wait_said("Ready", timeout=60)
     n = len(h.backend.records)
-    h.press("R")  # the history read back: a long utterance
+    h.press("?")  # the help: a long utterance
     wait_for(lambda: len(h.backend.records) > n and h.backend.records[-1].text.startswith(
-        "History"), what="the history to start")
+        "Help"), what="the help to start")
     time.sleep(0.3)
     h.press("s", said="Stairs down")
     records = list(h.backend.records)
-    history = next(r for r in records[n:] if r.text.startswith("History"))
+    history = next(r for r in records[n:] if r.text.startswith("Help"))
     stairs = next(r for r in records[n:] if r.text.startswith("Stairs down"))
     assert history.priority == "browse" and stairs.priority == "urgent"
     wait_for(lambda: history.end is not None, what="the history to end")
@@ -138,7 +138,7 @@ def test_escape_stops_speech(harness, make_model, wait_for):
     h = harness(models=[make_model()], seconds_per_word=0.08)
     h.wait_said("Ready", timeout=60)
     n = len(h.backend.records)
-    h.press("?", said="Help, 35 keys")
+    h.press("?", said="Help, 43 keys")
     h.press("escape")
     wait_for(lambda: h.backend.records[-1].end is not None, what="help to be cut off")
     help_record = next(r for r in h.backend.records[n:] if r.text.startswith("Help"))

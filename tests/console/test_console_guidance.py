@@ -29,7 +29,7 @@ def test_guide_to_the_open_door_and_arrive_without_a_collision():
     s.handle_key("g")
     assert any(line.startswith("Route to") for line in printed), printed[-3:]
     for _ in range(40):
-        g = s._guide
+        g = s.guide.current
         if g is None:
             break
         ins = g.last

@@ -50,11 +50,15 @@ def test_help_names_every_key_of_the_key_map(session: ConsoleSession):
     assert session.printed[-len(lines):] == list(lines)
 
 
-def test_learn_mode_says_what_a_key_does_without_doing_it(session: ConsoleSession):
+def test_learn_mode_says_what_keys_do_until_k_again(session: ConsoleSession):
     session.handle_key("k")
     assert session.announcer.last.text.startswith("Learn mode")
     session.handle_key("q")
     assert session.announcer.last.text == "q: quit" and not session.done
+    session.handle_key("h")  # still in learn mode: said, not done
+    assert session.announcer.last.text == "h: next hazard" and session.current is None
+    session.handle_key("k")
+    assert session.announcer.last.text == "Learn mode off"
     session.handle_key("h")
     assert session.announcer.last.text.startswith("Stairs down")
 
@@ -63,11 +67,26 @@ def test_repeat_and_history(session: ConsoleSession):
     session.handle_key("d")
     session.handle_key("r")
     assert session.printed[-1] == session.printed[-2] == "Open door, 2 metres, 8 o'clock, 1 of 2"
+    # R walks back through the history one line at a time, newest first
+    total = sum(len(a.lines) for a in session.announcer.history)
     session.handle_key("R")
-    lines = session.printed[-10:]
-    assert any(line.startswith("History,") for line in session.printed)
-    assert "Open door, 2 metres, 8 o'clock, 1 of 2" in lines
-    assert session.announcer.last.text == "Open door, 2 metres, 8 o'clock, 1 of 2"
+    assert session.printed[-1] == f"Open door, 2 metres, 8 o'clock, 1 of 2, {total} of {total}"
+    session.handle_key("R")
+    assert session.printed[-1].endswith(f", {total - 1} of {total}")
+    session.handle_key("pagedown")
+    assert session.printed[-1].endswith(f", {total} of {total}")
+    session.handle_key("pagedown")  # the end: said, and it stays
+    assert session.printed[-2:] == ["Newest message", session.printed[-3]]
+    for _ in range(total + 1):
+        session.handle_key("R")
+    assert session.printed[-2] == "Oldest message"
+    assert session.printed[-1].endswith(f", 1 of {total}")
+    # reading the history adds nothing to it; another key starts it again from the newest
+    assert sum(len(a.lines) for a in session.announcer.history) == total
+    session.handle_key("d")
+    session.handle_key("R")
+    assert session.printed[-1].startswith("Closed door")
+    assert session.printed[-1].endswith(f", {total + 1} of {total + 1}")
 
 
 def test_faster_and_slower_change_the_voice(session: ConsoleSession):
@@ -186,7 +205,8 @@ def test_key_names_of_prompt_toolkit_presses():
 
 def test_every_default_action_has_words_in_every_catalogue(console_config):
     for lang in ("en", "es", "nb"):
-        actions = load_catalogue(lang)["console"]["action"]
+        catalogue = load_catalogue(lang)
+        actions = {**catalogue["console"]["action"], **catalogue["browsing"]["action"]}
         assert set(console_config.console.keys.values()) <= set(actions), lang
 
 

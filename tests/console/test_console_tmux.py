@@ -65,7 +65,7 @@ def test_the_console_in_a_real_terminal(tmp_path: Path):
         screen = _wait(socket, "Goodbye")
         lines = [line.rstrip() for line in screen.splitlines() if line.strip()]
         expected = ["Simulated scene: seminar room", "Scanning", "Scan done:",
-                    "Ready. Press question mark for help", "Help, 35 keys", "h: next hazard",
+                    "Ready. Press question mark for help", "Help, 43 keys", "h: next hazard",
                     "Goodbye"]
         position = 0
         for text in expected:  # in this order, each on a line of its own

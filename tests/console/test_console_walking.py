@@ -59,9 +59,17 @@ def test_walk_from_a_script_steps_in_half_metres_and_stops_at_the_kerb(console_c
         results = session.walk(forward=3.0)
         assert [r.kind for r in results] == ["moved"] * 4 + ["fall"]
         assert results[-1].what == "drop_off"
-        assert [t for t, _ in events if t in ("walk", "collision")] == ["walk", "collision"]
-        assert session.announcer.history[0].text == "Forward 2 metres"
-        assert any(a.text == "Fall: drop-off" for a in session.announcer.history)
+        # one walk event a step, each step rescanned (and its warnings said)
+        assert [t for t, _ in events if t in ("walk", "collision")] == ["walk"] * 4 + [
+            "collision"]
+        assert [t for t, _ in events].count("scan_done") == 5  # a first look, then a step each
+        texts = [a.text for a in session.announcer.history]
+        assert texts.count("Forward 50 centimetres") == 4
+        assert "Fall: drop-off" in texts
+        # the kerb was said again as it neared, and "Stop" before the fall
+        stop = next(i for i, t in enumerate(texts) if t.startswith("Stop"))
+        assert ("Drop-off" in texts[stop] or "Step down" in texts[stop]) and stop < texts.index(
+            "Fall: drop-off")
     finally:
         session.close("test", wait_s=0)
 

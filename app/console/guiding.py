@@ -1,0 +1,286 @@
+"""Guidance (``g`` / ``G``): a route to the current item, followed step by step, that recovers.
+
+The route is planned on the scan's floor map with what earlier scans saw filled into the
+cells the scan does not show now (the blind cone under the scanner) and with every place the
+user bumped into marked as an obstacle. After each step the remaining route is checked on the
+new scan's map: when the user bumped, or an obstacle now lies on it, guidance says so and
+plans again from here ("Blocked: chair. Turn to 9 o'clock, walk 1 metre ..."); otherwise the
+same route is kept (no zig-zag from re-planning on every noisy scan).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.console import browse
+from app.console.actions import action
+from app.console.core import SessionCore
+from app.console.walk import StepResult
+
+BUMP_MARK_M = 0.25
+"""Cells this near a place the user bumped into are obstacles for the planner."""
+
+
+@dataclass
+class Guidance:
+    """A route being followed: planned on one scan whose user frame starts at ``origin`` with
+    ``heading`` (scene coordinates), the leg reached, and the haptic channel when there is one.
+    """
+
+    route: Any
+    origin: tuple[float, float]
+    heading: float
+    planner: Any
+    item: dict[str, Any]
+    target_world: tuple[float, float]
+    leg: int = 0
+    haptics: Any = None
+    field: Any = None
+    last: Any = None
+    replans: int = 0
+
+
+@dataclass
+class Guide:
+    """The session's guidance state (one at a time) and its memory of bumps."""
+
+    s: SessionCore
+    current: Guidance | None = None
+    bumps: list[tuple[float, float]] = field(default_factory=list)
+
+    # -- frames ------------------------------------------------------------------------
+
+    def user_pose(self) -> tuple[float, float, float]:
+        """Where the user is now in the frame of the scan the route was planned on."""
+        g = self.current
+        walker = self.s.surveyor.walker
+        if g is None or walker is None:
+            return 0.0, 0.0, 0.0
+        dx, dy = walker.position[0] - g.origin[0], walker.position[1] - g.origin[1]
+        h = math.radians(g.heading)
+        x = dx * math.cos(h) + dy * math.sin(h)
+        y = -dx * math.sin(h) + dy * math.cos(h)
+        return x, y, walker.heading - g.heading
+
+    def _route_to_world(self, p: tuple[float, float]) -> tuple[float, float]:
+        g = self.current
+        assert g is not None
+        h = math.radians(g.heading)
+        return (g.origin[0] + p[0] * math.cos(h) - p[1] * math.sin(h),
+                g.origin[1] + p[0] * math.sin(h) + p[1] * math.cos(h))
+
+    # -- the map the planner gets ------------------------------------------------------
+
+    def fused_model(self) -> dict[str, Any]:
+        """The model with its unknown map cells filled from earlier scans and the bumps
+        marked as obstacles."""
+        from app.routes.floormap import OBSTACLE, UNKNOWN, FloorMap
+
+        s = self.s
+        assert s.model is not None
+        fm = FloorMap.from_model(s.model)
+        if fm is None or s.surveyor.walker is None:
+            return s.model
+        cells = fm.cells.copy()
+        gx, gy = fm.centres()
+        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        unknown = cells.ravel() == UNKNOWN
+        if unknown.any() and s.memory:
+            flat = cells.ravel()
+            flat[unknown] = s.remembered_codes(pts[unknown])
+            cells = flat.reshape(cells.shape)
+        for bump in self.bumps:
+            bx, by = s.to_user(bump)
+            cells[np.hypot(gx - bx, gy - by) <= BUMP_MARK_M] = OBSTACLE
+        rows = [bytes(r).decode("ascii") for r in cells]
+        return {**s.model, "grid": {**s.model["grid"], "rows": rows}}
+
+    def planner(self) -> Any:
+        """A planner on the fused map of the current scan, or None without a map."""
+        from app.routes import Planner
+
+        return Planner.from_model(self.fused_model(), self.s.config.routes)
+
+    # -- starting and stopping ---------------------------------------------------------
+
+    def start(self) -> None:
+        """``g``: plan a route to the current item and say it; steps then update it."""
+        from app.routes import Pose, describe_route, next_instruction
+
+        s = self.s
+        if s.no_scan():
+            return
+        if s.current is None:
+            s.say(s.msg("console.guide_choose", keyname=s.key_for("next_door")))
+            return
+        self.close()
+        planner = self.planner()
+        route = planner.plan_to_item(s.current) if planner is not None else None
+        lines = describe_route(route, s.phraser)
+        s.say(s.phraser.join(lines), "info")
+        if route is None:
+            return
+        point = browse.point_of(s.current)
+        self.current = self._follow(route, planner, s.current, s.to_world(point or route.target))
+        self.current.last = next_instruction(route, Pose(0.0, 0.0, 0.0), s.phraser)
+        s.emit("guidance", item=s.current.get("id"), text=s.phraser.join(lines),
+               length_m=round(route.length_m, 2))
+        self.haptic_cue()
+
+    def _follow(self, route: Any, planner: Any, item: dict[str, Any],
+                target_world: tuple[float, float]) -> Guidance:
+        walker = self.s.surveyor.walker
+        origin = walker.position if walker is not None else (0.0, 0.0)
+        heading = walker.heading if walker is not None else 0.0
+        return Guidance(route=route, origin=origin, heading=heading, planner=planner,
+                        item=item, target_world=target_world)
+
+    def close(self) -> None:
+        """End the guidance (no words)."""
+        g, self.current = self.current, None
+        if g is not None and g.haptics is not None:
+            g.haptics.close()
+
+    def stop(self) -> None:
+        """``G``: stop guiding."""
+        s = self.s
+        if self.current is None:
+            s.say(s.msg("console.guide_none"))
+            return
+        self.close()
+        s.say(s.msg("console.guide_stopped"), "info")
+
+    # -- after each step ---------------------------------------------------------------
+
+    def after_step(self, results: list[StepResult]) -> None:
+        """Update the guidance after a step or turn: keep, re-plan or arrive."""
+        from app.routes import Pose, next_instruction
+
+        s = self.s
+        bumped = [r for r in results if r.kind in ("bump", "fall")]
+        for r in bumped:
+            h = math.radians(r.heading)
+            reach = (r.distance if r.distance is not None else 0.0) + 0.05
+            if r.kind == "fall":
+                reach = s.config.console.step_m
+            self.bumps.append((r.position[0] + reach * math.cos(h),
+                               r.position[1] + reach * math.sin(h)))
+        g = self.current
+        if g is None:
+            return
+        x, y, heading = self.user_pose()
+        ins = next_instruction(g.route, Pose(x, y, heading), s.phraser, from_leg=g.leg)
+        if not ins.arrived:
+            blocked = bumped[0].what if bumped else self._blocked(g, ins)
+            if (blocked is not None or ins.off_route) and self._replan(blocked):
+                return
+        g.leg, g.last = ins.leg, ins
+        s.say(ins.text, "info")
+        s.emit("guidance", text=ins.text, arrived=ins.arrived)
+        if ins.arrived:
+            self.close()
+        else:
+            self.haptic_cue(ins.waypoint)
+
+    def _blocked(self, g: Guidance, ins: Any) -> str | None:
+        """What blocks the rest of the route on the new scan's map, or None."""
+        s = self.s
+        planner = self.planner()
+        if planner is None:
+            return None
+        here = (0.0, 0.0)
+        points = [here] + [s.to_user(self._route_to_world(p))
+                           for p in g.route.waypoints[ins.leg + 1:]]
+        hit = planner.blocked(points)
+        if hit is None:
+            return None
+        return self._name_at(hit)
+
+    def _name_at(self, point: tuple[float, float]) -> str:
+        """The word for what stands at a user-frame point: the nearest object or wall."""
+        s = self.s
+        best, best_d = None, 0.8
+        for kind in ("object", "wall"):
+            for item in browse.items_of(s.model, kind):
+                p = browse.point_of(item)
+                if p is not None and math.dist(p, point) < best_d:
+                    best, best_d = item, math.dist(p, point)
+        if best is None:
+            return "unknown"
+        return str(best.get("class", "wall")) if best.get("kind") == "object" else "wall"
+
+    def _replan(self, what: str | None) -> bool:
+        """Plan again from here to the same item; say why and the new way. False: none."""
+        from app.routes import describe_route
+
+        s = self.s
+        g = self.current
+        assert g is not None
+        planner = self.planner()
+        target = s.to_user(g.target_world)
+        from app.routes import item_extent
+
+        arrive = s.config.routes.arrive_m + item_extent(g.item)
+        route = planner.plan(target, g.item, arrive) if planner is not None else None
+        lead = [s.msg("walking.blocked", what=s.part_word(what))] if what else []
+        if route is None:
+            s.say(s.phraser.join([*lead, *describe_route(None, s.phraser)]), "warning")
+            s.emit("guidance", text=s.phraser.join(lead), arrived=False, replanned=False)
+            return True
+        lines = describe_route(route, s.phraser)[1:]
+        replans = g.replans + 1
+        haptics = g.haptics
+        self.current = self._follow(route, planner, g.item, g.target_world)
+        self.current.replans, self.current.haptics = replans, haptics
+        text = s.phraser.join([*lead, *lines])
+        s.say(text, "warning" if lead else "info")
+        s.emit("guidance", text=text, arrived=False, replanned=True,
+               length_m=round(route.length_m, 2))
+        self.haptic_cue()
+        return True
+
+    # -- haptics -----------------------------------------------------------------------
+
+    def haptic_cue(self, waypoint: tuple[float, float] | None = None) -> None:
+        """One haptic cue for the user's pose, when a haptic backend is configured."""
+        s = self.s
+        g = self.current
+        if g is None or s.config.haptics.backend == "none":
+            return
+        from app.haptics import HapticField, make_backend
+
+        if g.haptics is None:
+            g.haptics = make_backend(s.config.haptics,
+                                     notify=lambda key: s.say(s.msg(key), "info"))
+        if g.field is None:
+            g.field = HapticField(g.planner.map, s.config.haptics,
+                                  contact_m=s.config.routes.clearance_m)
+        x, y, heading = self.user_pose()
+        if waypoint is None and len(g.route.waypoints) > 1:
+            waypoint = tuple(g.route.waypoints[1])
+        cue = g.field.cue(x, y, heading, waypoint=waypoint)
+        g.haptics.send(cue)
+        s.emit("haptic", resistance=round(cue.resistance, 3), pull=round(cue.pull, 3))
+
+
+def _guide(s: SessionCore) -> Guide:
+    guide = getattr(s, "guide", None)
+    if not isinstance(guide, Guide):
+        raise TypeError("the session has no guidance (build it with ConsoleSession)")
+    return guide
+
+
+@action("guide")
+def guide(s: SessionCore) -> None:
+    """``g``: guide me to the current item."""
+    _guide(s).start()
+
+
+@action("stop_guidance")
+def stop_guidance(s: SessionCore) -> None:
+    """``G``: stop guidance."""
+    _guide(s).stop()
