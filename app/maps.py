@@ -43,7 +43,7 @@ def _plot_xy(x: float, y: float) -> tuple[float, float]:
     return -float(y), float(x)
 
 
-def _points(points: Sequence[Sequence[float]]) -> np.ndarray:
+def _points(points: Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
     arr = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     return np.column_stack([-arr[:, 1], arr[:, 0]])
 

@@ -42,7 +42,8 @@ def speech_listener(sink: Callable[..., None]) -> Callable[[SpeechEvent], None]:
         # the log's priorities are urgent / warning / info / browse (trial-log.md): progress
         # messages are logged as info, their own category kept beside
         priority = LOG_PRIORITY.get(event.priority, event.priority)
-        extra = {"category": event.priority} if priority != event.priority else {}
+        extra: dict[str, Any] = ({"category": event.priority} if priority != event.priority
+                                 else {})
         if event.kind == "start":
             sink("speech", text=event.text, priority=priority, interrupted=False, **extra)
         elif event.kind == "end":

@@ -28,6 +28,7 @@ def study_figure(rows: list[Row]) -> Any:
     """The figure of :func:`write_study` (not drawn on any screen)."""
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
+    from matplotlib.ticker import MaxNLocator
 
     people = sorted({_who(r) for r in rows})
     tasks = sorted({r.task for r in rows if r.task != "whole session"})
@@ -87,7 +88,9 @@ def study_figure(rows: list[Row]) -> Any:
     right.set_ylabel("count over all sessions")
     right.set_title("Collisions and falls", fontsize=11)
     right.set_ylim(0, max([1, *(bi + fi for bi, fi in zip(b, f, strict=True))]) * 1.3)
-    right.yaxis.get_major_locator().set_params(integer=True)
+    counts = right.yaxis.get_major_locator()        # the default, an AutoLocator
+    if isinstance(counts, MaxNLocator):
+        counts.set_params(integer=True)
     right.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     right.grid(True, axis="y", alpha=0.4)
     return fig
