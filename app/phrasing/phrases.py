@@ -22,7 +22,13 @@ from typing import Any, Literal
 import yaml
 
 from app.errors import ConfigError
-from app.vocabulary import AHEAD_HALF_ANGLE_DEG, DOOR_STATES, HAZARD_TYPES, OBJECT_CLASSES
+from app.vocabulary import (
+    AHEAD_HALF_ANGLE_DEG,
+    DOOR_STATES,
+    HAZARD_KINDS,
+    HAZARD_TYPES,
+    OBJECT_CLASSES,
+)
 
 MESSAGES_DIR = Path(str(resources.files("app").joinpath("messages")))
 """The catalogues, inside the installed package."""
@@ -288,7 +294,7 @@ class Phraser:
             return self.message("hazard.unknown_floor")     # no evidence of a drop
         if kind in ("step_up", "step_down") and item.get("kerb"):
             return self.message(f"hazard.kerb_{kind[5:]}")
-        return self.message(f"hazard.{kind}")
+        return self.message(HAZARD_KINDS[kind].phrase_key)
 
     def object(self, item: Mapping[str, Any], index: int | None = None,
                total: int | None = None) -> str:
