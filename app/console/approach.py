@@ -198,15 +198,12 @@ class ApproachTracker:
             to_world: user frame -> scene coordinates at the user's pose now.
             to_user: scene coordinates -> user frame now.
         """
-        out = self._update(hazards, to_world, warn=True)
+        out = self._update(hazards, to_world, warn=True, to_user=to_user)
         # what the scan no longer shows: judged from memory (the blind cone under the user)
         for t in self._hazards:
-            if t.seen_now or t.item.get("type") not in DROPS:
+            if t.seen_now:
                 continue
-            region = (np.array([to_user(p) for p in t.region]) if len(t.region) >= 3
-                      else np.zeros((0, 2)))
-            near = to_user(t.world)
-            d = path_distance(region, near, self.width_m)
+            d = self._remembered_distance(t, to_user)
             if d is None or d > EVERY_STEP_M or d > t.last_m - CLOSER_M:
                 t.facing = d is not None
                 continue
@@ -216,9 +213,15 @@ class ApproachTracker:
         out.sort(key=lambda w: (not w.stop, not w.urgent, w.item.get("distance", 0.0)))
         return out
 
+    def _remembered_distance(self, t: _Tracked, to_user: ToUser) -> float | None:
+        """How far ahead the walking corridor meets where a hazard was seen, or None."""
+        region = (np.array([to_user(p) for p in t.region]) if len(t.region) >= 3
+                  else np.zeros((0, 2)))
+        return path_distance(region, to_user(t.world), self.width_m)
+
     def _update(self, hazards: Sequence[Mapping[str, Any]],
                 to_world: Callable[[Sequence[float]], tuple[float, float]],
-                warn: bool) -> list[Alert]:
+                warn: bool, to_user: ToUser | None = None) -> list[Alert]:
         out: list[Alert] = []
         for t in self._hazards:
             t.seen_now = False
@@ -233,16 +236,22 @@ class ApproachTracker:
             family = FAMILY.get(str(h.get("type")), str(h.get("type")))
             found = self._match(family, world, world_region)
             new = found is None
+            d = path_distance(region, pos, self.width_m)
             if found is None:
                 t = _Tracked(family, world, world_region, dict(h))
                 self._hazards.append(t)
             else:
                 t = found
+                # the scan may show only a sliver of it now: where it was seen counts too
+                known = (self._remembered_distance(t, to_user) if to_user is not None
+                         else None)
+                if known is not None and (d is None or known < d):
+                    d = known
                 t.world, t.item = world, dict(h)
-                if len(world_region) >= 3:
+                if len(world_region) >= 3 and (len(t.region) < 3 or _area(world_region)
+                                               >= 0.5 * _area(t.region)):
                     t.region = world_region
             t.seen_now = True
-            d = path_distance(region, pos, self.width_m)
             on_way = d is not None or is_ahead(float(h.get("bearing_deg") or 0.0))
             dist = d if d is not None else float(h.get("distance") or 0.0)
             if not on_way:
@@ -288,6 +297,11 @@ class ApproachTracker:
             return None
         self._obstacle = (world, d)
         return Alert(item, "obstacle", urgent=d <= self.step_m + self.body_m)
+
+
+def _area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1))))
 
 
 def _box_corners(item: Mapping[str, Any]) -> np.ndarray | None:

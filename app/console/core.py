@@ -69,6 +69,21 @@ class Modal(Protocol):
 
 
 WalkHook = Callable[[list[StepResult]], None]
+SettingSaver = Callable[[str, Any], bool]
+"""Keeps one setting (``speech.rate_wpm``, value) the user changed; False when it cannot."""
+
+
+def save_setting(key: str, value: Any) -> bool:
+    """A :data:`SettingSaver` on the user's settings file (:func:`app.config.save_user_setting`);
+    a file that cannot be written is a warning in the log and False, never an error."""
+    from app.config import save_user_setting
+
+    try:
+        save_user_setting(key, value)
+    except OSError as exc:
+        log.warning("cannot save %s in your settings file (%s)", key, exc.strerror or exc)
+        return False
+    return True
 
 
 class SessionCore:
@@ -104,6 +119,9 @@ class SessionCore:
         self.tracker = ApproachTracker(config.console.step_m, config.console.body_radius_m)
         self.after_walk: list[WalkHook] = []
         self.on_close: list[Callable[[], None]] = []
+        self.save_setting: SettingSaver | None = None
+        """Keeps the user's changes (the speech rate) for the next session; None: they last
+        for this session only (trials, tests)."""
         self.memory: dict[tuple[int, int], int] = {}
         self.history_pos: int | None = None
         self.floor_unseen = False
@@ -179,8 +197,8 @@ class SessionCore:
     def start(self) -> None:
         """Say the source, take the first scan (hazards first), say how to get help."""
         with self._lock:
-            kind = self.surveyor.kind if self.surveyor.kind in ("scene", "file",
-                                                                "scanner") else "model"
+            kind = self.surveyor.kind if self.surveyor.kind in ("scene", "file", "scanner",
+                                                                "emulator") else "model"
             self.say(self.msg(f"console.source.{kind}", name=self.surveyor.name), "info")
             self.scan()
             self.say(self.msg("console.ready", keyname=self.key_for("help")), "info")

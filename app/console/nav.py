@@ -209,7 +209,11 @@ def _rate(s: SessionCore, sign: int) -> None:
     lo, hi = RATE_LIMITS
     rate = max(lo, min(hi, voice.rate + sign * s.config.console.rate_step_wpm))
     speaker.set_voice(dataclasses.replace(voice, rate=rate))
-    s.say(s.msg("console.rate", rate))
+    if s.save_setting is None:
+        s.say(s.msg("console.rate", rate))
+    else:       # kept for the next session, and said so
+        saved = s.save_setting("speech.rate_wpm", rate)
+        s.say(s.msg("console.rate_saved" if saved else "console.rate_not_saved", rate))
 
 
 @action("faster")

@@ -25,7 +25,7 @@ from app.config import Config
 from app.console import elements, guiding, moves, nav
 from app.console.actions import ACTIONS, check_key_map
 from app.console.announcer import Announcer, Mode, Printer
-from app.console.core import SessionCore
+from app.console.core import SessionCore, save_setting
 from app.console.events import EventSink, speech_listener
 from app.console.surveyors import SourceSurveyor, Surveyor
 from app.phrasing import Phraser
@@ -64,7 +64,7 @@ class ConsoleSession(SessionCore):
 def build_session(config: Config, source: str | None = None, *,
                   surveyor: Surveyor | None = None, on_event: EventSink | None = None,
                   backend: Backend | None = None, printer: Printer | None = None,
-                  mode: Mode | None = None) -> ConsoleSession:
+                  mode: Mode | None = None, save_settings: bool = False) -> ConsoleSession:
     """A session wired up: speaker (its events to ``on_event``), announcer, surveyor.
 
     With the ``text`` speech backend nothing is spoken twice: the announcer prints each line
@@ -79,6 +79,8 @@ def build_session(config: Config, source: str | None = None, *,
         backend: a speech backend to use instead of ``speech.backend`` (tests: a recorder).
         printer: writes one printed line (default: stdout).
         mode: overrides ``console.mode``.
+        save_settings: keep the user's changes (the speech rate) in their settings file for
+            the next session (the console does; a trial does not).
 
     Returns:
         The session; call :meth:`ConsoleSession.start`, then feed it keys.
@@ -101,6 +103,8 @@ def build_session(config: Config, source: str | None = None, *,
                           join=phraser.message("console.join"),
                           history_size=config.console.history_size, force_print=text_only)
     session = ConsoleSession(config, announcer, surveyor, phraser=phraser, on_event=on_event)
+    if save_settings:
+        session.save_setting = save_setting
     if isinstance(surveyor, SourceSurveyor):
         surveyor.on_sweep = lambda fraction: session.say(
             session.msg("console.sweep", round(fraction * 100)), "progress")

@@ -30,8 +30,7 @@ MAX_STEPS = 10
 
 
 def _config():
-    return load_config(overrides={"speech": {"backend": "none"},
-                                  "scanner": {"sweep_time_s": 3.0}})
+    return load_config(overrides={"speech": {"backend": "none"}})  # the default sweep
 
 
 @dataclass
@@ -197,7 +196,7 @@ def report(walks: list[Walk]) -> dict[str, int]:
 
 
 @pytest.mark.parametrize("scene", [s for s in SCENES if s.stem in (
-    "stairwell_down", "outdoor_kerb")], ids=lambda p: p.stem)
+    "stairwell_down", "outdoor_kerb", "stairs_up")], ids=lambda p: p.stem)
 def test_walking_straight_at_a_hazard_is_warned_all_the_way(scene: Path):
     walks = [w for w in walk_at(scene) if w.end != "no start"]
     assert walks, "no hazard could be walked at"

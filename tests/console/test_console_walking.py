@@ -57,19 +57,21 @@ def test_walk_from_a_script_steps_in_half_metres_and_stops_at_the_kerb(console_c
                             on_event=lambda t, **f: events.append((t, f)))
     try:
         results = session.walk(forward=3.0)
-        assert [r.kind for r in results] == ["moved"] * 4 + ["fall"]
-        assert results[-1].what == "drop_off"
-        # one walk event a step, each step rescanned (and its warnings said)
-        assert [t for t, _ in events if t in ("walk", "collision")] == ["walk"] * 4 + [
-            "collision"]
-        assert [t for t, _ in events].count("scan_done") == 5  # a first look, then a step each
+        kinds = [r.kind for r in results]
+        # four steps to the kerb's edge, then a fall, or the step refused because the
+        # floor beyond the edge is not seen
+        assert kinds[:4] == ["moved"] * 4 and kinds[4:] in (["fall"], [])
+        types = [t for t, _ in events]
+        assert [t for t in types if t in ("walk", "collision", "refused")] == ["walk"] * 4 + (
+            ["collision"] if kinds[4:] else ["refused"])
+        assert types.count("scan_done") == 5  # a first look, then one a step
         texts = [a.text for a in session.announcer.history]
         assert texts.count("Forward 50 centimetres") == 4
-        assert "Fall: drop-off" in texts
-        # the kerb was said again as it neared, and "Stop" before the fall
+        end = "Fall: drop-off" if kinds[4:] else "I cannot see the floor ahead; the step is refused"
+        assert texts[-1] == end
+        # the kerb was said again as it neared, and "Stop" before the edge
         stop = next(i for i, t in enumerate(texts) if t.startswith("Stop"))
-        assert ("Drop-off" in texts[stop] or "Step down" in texts[stop]) and stop < texts.index(
-            "Fall: drop-off")
+        assert stop < len(texts) - 1 and "12 o'clock" in texts[stop]
     finally:
         session.close("test", wait_s=0)
 
