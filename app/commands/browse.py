@@ -71,7 +71,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
             print_line(line)
             log_sink("said", text=line)
     try:
-        session = build_session(config, source, on_event=sink, printer=printer)
+        session = build_session(config, source, on_event=sink, printer=printer,
+                                save_settings=True)
         if note is not None:
             session.say(session.msg(note[0], port=note[1]), "info")
         if sink is not None:

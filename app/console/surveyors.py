@@ -82,6 +82,8 @@ class SourceSurveyor:
             self.name = sim.scene.name
         elif self.kind == "file":
             self.name = resolve_path(source).name
+        elif self.kind == "emulator":
+            self.name = source.partition(":")[2]      # emulator:SCENE: the scene
         else:
             if not config.sources.laser_port or not config.sources.servo_port:
                 from app.errors import InputError

@@ -131,6 +131,7 @@ console:
     file: "Cloud file: {name}"
     scanner: "Scanner on {name}"
     model: "Scene model: {name}"
+    emulator: "Emulated scanner, scene {name}"
   ready: "Ready. Press {keyname} for help"
   scanning: Scanning
   analysing: {one: "Scan taken, {n} point, analysing", other: "Scan taken, {n} points, analysing"}

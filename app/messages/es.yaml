@@ -117,6 +117,7 @@ console:
     file: "Archivo de nube: {name}"
     scanner: "Escáner en {name}"
     model: "Modelo de escena: {name}"
+    emulator: "Escáner emulado, escena {name}"
   ready: "Listo. Pulse {keyname} para la ayuda"
   scanning: Escaneando
   analysing: {one: "Escaneo hecho, {n} punto, analizando", other: "Escaneo hecho, {n} puntos, analizando"}

@@ -117,6 +117,7 @@ console:
     file: "Punktskyfil: {name}"
     scanner: "Skanner på {name}"
     model: "Scenemodell: {name}"
+    emulator: "Emulert skanner, scene {name}"
   ready: "Klar. Trykk {keyname} for hjelp"
   scanning: Skanner
   analysing: {one: "Skanning tatt, {n} punkt, analyserer", other: "Skanning tatt, {n} punkter, analyserer"}
