@@ -16,6 +16,7 @@ else is a path.
 
 from __future__ import annotations
 
+import datetime as dt
 import os
 from importlib import resources
 from pathlib import Path
@@ -54,6 +55,18 @@ def user_data(kind: Kind) -> Path:
 def logs_dir() -> Path:
     """The default folder of session and trial logs, ``$XDG_STATE_HOME/guidedog/logs``."""
     return _xdg("XDG_STATE_HOME", ".local/state") / APP_NAME / "logs"
+
+
+def log_folder(configured: str) -> Path:
+    """The folder of session and trial logs: ``configured`` (``trial.log_dir``) when it is
+    set, else :func:`logs_dir`."""
+    return Path(configured).expanduser() if configured else logs_dir()
+
+
+def stamped_log(configured: str, *parts: str) -> Path:
+    """A new log's path in :func:`log_folder`: ``PART-PART-YYYYMMDDTHHMMSS.jsonl`` (UTC)."""
+    stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%S")
+    return log_folder(configured) / ("-".join([*parts, stamp]) + ".jsonl")
 
 
 def folders(kind: Kind) -> tuple[Path, Path]:

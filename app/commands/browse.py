@@ -25,8 +25,10 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--mode", choices=["self-voicing", "screen-reader", "speech-only"],
                    default=None, help="self-voicing: speech and text; screen-reader: text "
                                       "only; speech-only: no text (default: console.mode)")
-    p.add_argument("--log", metavar="FILE", default=None,
-                   help="append every event of the session to FILE as JSON lines")
+    p.add_argument("--log", metavar="FILE", nargs="?", const="", default=None,
+                   help="append every event of the session to FILE as JSON lines; --log "
+                        "alone (after SOURCE): a new file in trial.log_dir, by default "
+                        "$XDG_STATE_HOME/guidedog/logs, its path said at the end")
     p.set_defaults(func=run)
 
 
@@ -45,7 +47,12 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if getattr(args, "mode", None):
         config = dataclasses.replace(
             config, console=dataclasses.replace(config.console, mode=args.mode))
-    if args.log:      # checked before anything starts: never an input, never a new folder
+    default_log = args.log == ""
+    if default_log:   # the default folder of logs is made when missing
+        from app.resources import stamped_log
+
+        args.log = str(stamped_log(config.trial.log_dir, "browse"))
+    elif args.log:    # checked before anything starts: never an input, never a new folder
         from app.outputs import check_log_path, input_files
 
         check_log_path("--log", args.log, input_files(args, "source"))
@@ -89,6 +96,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     finally:
         if sink is not None:
             sink.close()
+        if default_log:
+            print(f"guidedog: session log {args.log}", file=sys.stderr, flush=True)
     if sink is not None and sink.error:
         from app.errors import GuidedogError
 

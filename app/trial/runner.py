@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import datetime as dt
 import math
 import re
 import threading
@@ -170,12 +169,10 @@ class TrialResult:
 def default_log_path(script: TrialScript, config: Config, participant: str | None) -> Path:
     """``trial.log_dir``/SCRIPT-PARTICIPANT-YYYYMMDDTHHMMSS.jsonl; when ``trial.log_dir`` is
     empty, in ``$XDG_STATE_HOME/guidedog/logs`` (:func:`app.resources.logs_dir`)."""
-    from app.resources import logs_dir
+    from app.resources import stamped_log
 
-    stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%S")
     who = re.sub(r"[^A-Za-z0-9_.-]+", "_", participant or "anonymous")
-    folder = Path(config.trial.log_dir) if config.trial.log_dir else logs_dir()
-    return folder / f"{script.path.stem}-{who}-{stamp}.jsonl"
+    return stamped_log(config.trial.log_dir, script.path.stem, who)
 
 
 def trial_config(config: Config, script: TrialScript, *, speech: str | None = None,

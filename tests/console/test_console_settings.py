@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import io
+import json
+
 import yaml
 
+from app.cli import main
 from app.config import load_config
 from app.console.session import build_session
 from app.console.surveyors import ModelSurveyor
@@ -67,3 +71,17 @@ def test_a_settings_file_that_cannot_be_written_is_said_and_the_rate_still_chang
     session.close("quit", wait_s=0)
     assert f"Speech rate {start + step} words per minute, not saved: your settings file " \
            "cannot be written" in printed
+
+
+def test_browse_log_alone_writes_to_the_state_folder_and_says_the_path_once(
+        tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    monkeypatch.setattr("sys.stdin", io.StringIO(""))      # no terminal: one scan, then end
+    assert main(["browse", "table_edge", "--speech", "none", "--quiet", "--log"]) == 0
+    out, err = capsys.readouterr()
+    (log,) = (tmp_path / "state" / "guidedog" / "logs").glob("browse-*.jsonl")
+    assert (out + err).count(str(log)) == 1 and f"session log {log}" in err
+    types = [json.loads(line)["type"] for line in log.read_text().splitlines()]
+    assert types[0] == "session_start" and "session_end" in types
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["state"]
