@@ -91,7 +91,13 @@ def run(config: Config, args: argparse.Namespace) -> int:
             session.start()
             session.close("no terminal")
             return 0
-        reason = ConsoleApp(session).run()
+        if config.console.mode == "screen-reader":
+            # plain lines for the user's screen reader: no prompt redrawn, no escapes
+            from app.console.lines import LineConsole
+
+            reason = LineConsole(session).run()
+        else:
+            reason = ConsoleApp(session).run()
         session.close(reason)
     finally:
         if sink is not None:

@@ -249,3 +249,16 @@ def test_no_floor_or_an_unseen_corridor_is_not_safe(make_model):
     unseen = make_model()
     unseen["grid"] = {**unseen["grid"], "rows": ["?" * 50] * 45}
     assert floor_unseen(unseen, 0.5, 1.25, 0.25)
+
+
+def test_terminal_bytes_decode_to_the_key_map_names():
+    from app.console.lines import decode, flush
+
+    names, rest = decode(b"h\x1b[A\x1b[Bq \r\t\x7f!\x1b[5~\x1b[6~\x1b[Z\x03")
+    assert names == ["h", "up", "down", "q", "space", "enter", "tab", "backspace", "!",
+                     "pageup", "pagedown", "s-tab", "c-c"] and rest == b""
+    names, rest = decode(b"a\x1b")  # a lone Escape, or the start of an arrow
+    assert names == ["a"] and rest == b"\x1b"
+    assert flush(rest) == ["escape"]
+    assert decode(b"\x1b[15~x") == (["x"], b"")  # F5: not a key of the map, skipped whole
+    assert decode("é".encode()) == (["é"], b"")

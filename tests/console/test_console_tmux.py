@@ -87,3 +87,54 @@ def test_the_console_in_a_real_terminal(tmp_path: Path):
     finally:
         subprocess.run(["tmux", "-L", socket, "kill-server"], capture_output=True, timeout=20,
                        check=False)
+
+
+def raw_session(mode: str, keys: list[str], tmp_path: Path,
+                done: str = "Goodbye") -> tuple[bytes, str]:
+    """Run the console in tmux in ``mode``, send ``keys``, return the raw bytes the program
+    wrote to the terminal (``pipe-pane``) and the screen."""
+    socket = f"guidedog-raw-{os.getpid()}-{mode}"
+    raw = tmp_path / f"{mode}.raw"
+    command = (f"sleep 1; cd {ROOT} && NO_COLOR=1 .venv/bin/python -m app browse "
+               f"scenes/seminar_room.yaml --speech none --mode {mode}; sleep 120")
+    try:
+        subprocess.run(["tmux", "-L", socket, "-f", "/dev/null", "new-session", "-d", "-s",
+                        "guidedog", "-x", "120", "-y", "40", command], check=True, timeout=20)
+        _tmux(socket, "pipe-pane", "-t", "guidedog", "-o", f"cat >> {raw}")
+        _wait(socket, "Ready. Press question mark for help")
+        for key in keys:
+            _tmux(socket, "send-keys", "-t", "guidedog", key)
+            time.sleep(0.3)
+        screen = _wait(socket, done)
+        time.sleep(0.5)
+        return raw.read_bytes(), screen
+    finally:
+        subprocess.run(["tmux", "-L", socket, "kill-server"], capture_output=True, timeout=20,
+                       check=False)
+
+
+def screen_figures(data: bytes, prompt: bytes = b"guidedog> ") -> dict[str, int]:
+    """What a screen reader would hear besides the messages: cursor-position queries, escape
+    sequences, blank lines between messages, and prompts drawn."""
+    text = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    lines = text.split(b"\n")
+    while lines and not lines[-1].strip():
+        lines.pop()
+    return {"cursor_queries": data.count(b"\x1b[6n"), "escapes": data.count(b"\x1b"),
+            "blank_lines": sum(1 for line in lines if not line.strip()),
+            "prompts": data.count(prompt),
+            "lines": sum(1 for line in lines if line.strip())}
+
+
+def test_screen_reader_mode_is_plain_lines_only(tmp_path: Path):
+    keys = ["w", "Enter", "e", "w", "a", "Escape", "h", "h", "h", "?", "q"]
+    data, screen = raw_session("screen-reader", keys, tmp_path)
+    figures = screen_figures(data)
+    assert figures["cursor_queries"] == 0, figures
+    assert figures["escapes"] == 0, figures
+    assert figures["blank_lines"] == 0, figures
+    assert figures["prompts"] == 0, figures
+    lines = [line for line in data.decode().replace("\r", "").split("\n") if line.strip()]
+    assert lines[0] == "Simulated scene: seminar room" and lines[-1] == "Goodbye"
+    assert "Filter wa: " in "\n".join(lines) and "Left the elements list" in lines
+    assert "q: quit" in lines and "w" not in lines  # no key echoed raw
