@@ -199,7 +199,14 @@ class SessionCore:
         with self._lock:
             kind = self.surveyor.kind if self.surveyor.kind in ("scene", "file", "scanner",
                                                                 "emulator") else "model"
-            self.say(self.msg(f"console.source.{kind}", name=self.surveyor.name), "info")
+            stem = getattr(self.surveyor, "stem", "")
+            name = self.phraser.scene_name(stem, self.surveyor.name) if kind == "scene" \
+                else self.surveyor.name
+            self.say(self.msg(f"console.source.{kind}", name=name), "info")
+            about = " ".join(self.phraser.scene_description(
+                stem, getattr(self.surveyor, "description", "")).split())
+            if kind == "scene" and about:      # scene-format.md: said when it is loaded
+                self.say(about, "info")
             self.scan()
             self.say(self.msg("console.ready", keyname=self.key_for("help")), "info")
 

@@ -105,11 +105,11 @@ def details_text(s: SessionCore, item: dict[str, Any]) -> str:
     parts = [s.phraser.details(item)]
     size = item.get("size")
     if item.get("kind") == "object" and isinstance(size, list | tuple) and len(size) == 3:
-        length, width, height = (s.phraser.distance(v, units="metres") for v in size)
+        length, width, height = (s.phraser.size(v) for v in size)
         parts.append(s.msg("console.size", length=length, width=width, height=height))
     if item.get("kind") == "wall" and isinstance(item.get("length"), int | float):
         parts.append(s.msg("console.length",
-                           distance=s.phraser.distance(item["length"], units="metres")))
+                           distance=s.phraser.size(item["length"])))
     return s.msg("separator").join(parts)
 
 

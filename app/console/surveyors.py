@@ -74,12 +74,18 @@ class SourceSurveyor:
         self.walker: Walker | None = None
         self.on_sweep: Callable[[float], None] | None = None
         """Called with 0.25, 0.5 and 0.75 during a live sweep (the console says them)."""
+        self.stem = ""
+        """A scene file's name without ``.yaml`` (its translations are keyed by it)."""
+        self.description = ""
+        """A scene's description, said when it is loaded (``scene-format.md``)."""
         if self.kind == "scene":
             from app.sim.simulator import Simulator
 
             sim = Simulator.from_scene_file(resolve_path(source), config)
             self.walker = Walker(sim, config.console.body_radius_m)
             self.name = sim.scene.name
+            self.stem = resolve_path(source).stem
+            self.description = sim.scene.description
         elif self.kind == "file":
             self.name = resolve_path(source).name
         elif self.kind == "emulator":
