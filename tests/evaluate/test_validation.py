@@ -69,7 +69,7 @@ def _worse(name: str, now: dict[str, Any], then: dict[str, Any]) -> list[str]:
         if cur is None:
             bad.append(f"{name}: {kind} is no longer measured")
             continue
-        if cur["recall"][1] != rec["recall"][1]:
+        if "(of" not in kind and cur["recall"][1] != rec["recall"][1]:   # true items only
             bad.append(f"{name}: {kind}: {cur['recall'][1]} true items, recorded "
                        f"{rec['recall'][1]}: the generator or the truth changed; record again")
         for what in ("recall", "precision"):
