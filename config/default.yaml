@@ -129,9 +129,9 @@ analysis:
       # A level change smaller than this (metres) is no step.
       min_step_m: 0.045
       # A stair riser is this high at least ...
-      rise_min_m: 0.08
+      rise_min_m: 0.05
       # ... and at most (metres).
-      rise_max_m: 0.25
+      rise_max_m: 0.22
       # A stair tread is this deep at least ...
       run_min_m: 0.18
       # ... and at most (metres).

@@ -123,6 +123,7 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
 
     analysis = Analysis(model={}, points=down, planes=planes, roles=roles, floor=floor,
                         frame=frame, timings=timings)
+    analysis.context["setting"] = where
     if frame is not None:
         analysis.user_points = frame.to_user(down)
         plane_of = np.full(len(down), -1, dtype=np.int32)

@@ -59,6 +59,8 @@ low_obstacle:
   wardrobe: Low wardrobe
   nightstand: Low night stand
 stair_count: {one: "{n} step", other: "{n} steps"}
+# a ramp's gradient, after its distance and direction
+gradient: "{n} percent slope"
 height: "{distance} high"
 depth: "{distance} deep"
 above_floor: "{distance} above the floor"

@@ -50,6 +50,8 @@ low_obstacle:
   wardrobe: Armario bajo
   nightstand: Mesita baja
 stair_count: {one: "{n} escalón", other: "{n} escalones"}
+# a ramp's gradient, after its distance and direction
+gradient: "pendiente del {n} por ciento"
 height: "{distance} de alto"
 depth: "{distance} de profundidad"
 above_floor: "a {distance} del suelo"

@@ -50,6 +50,8 @@ low_obstacle:
   wardrobe: Lavt skap
   nightstand: Lavt nattbord
 stair_count: {one: "{n} trinn", other: "{n} trinn"}
+# a ramp's gradient, after its distance and direction
+gradient: "{n} prosent stigning"
 height: "{distance} høy"
 depth: "{distance} dyp"
 above_floor: "{distance} over gulvet"

@@ -278,6 +278,9 @@ class Phraser:
         steps = item.get("steps")
         if kind.startswith("stairs") and isinstance(steps, int) and steps > 0:
             parts.append(self.message("stair_count", steps))
+        gradient = item.get("gradient_percent")
+        if kind.startswith("ramp") and isinstance(gradient, int | float) and gradient > 0:
+            parts.append(self.message("gradient", n=int(round(gradient))))
         return self._finish(parts, index, total)
 
     def hazard_word(self, item: Mapping[str, Any]) -> str:

@@ -10,6 +10,7 @@ return at any height, is a possible drop. Ramps are the sloped planes beside the
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ import numpy as np
 from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
+from app.understanding.params import FloorHazardParams, detector_params
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
 from app.vocabulary import HazardType, is_ahead
 
@@ -124,6 +126,125 @@ def _stairs(lv: list[float], hidden_first: bool = False) -> tuple[int, float] | 
     return int(round(abs(lv[-1]) / rise)), rise
 
 
+@dataclass(frozen=True)
+class Flight:
+    """A flight of stairs read from its profile: ``steps``, the median ``rise`` (metres), the
+    distance along the profile of its ``first_riser``, the height of its ``top`` tread."""
+
+    steps: int
+    rise: float
+    first_riser: float
+    top: float
+
+
+def profile_levels(s: np.ndarray, z: np.ndarray, bin_m: float = 0.02, flat_m: float = 0.025,
+                   min_n: int = 4, same_m: float = 0.03) -> list[tuple[float, float, int, bool,
+                                                                        bool]]:
+    """The surfaces along a profile: returns at distance ``s`` and height ``z``, binned every
+    ``bin_m``; a bin whose middle half of heights spreads less than ``flat_m`` is a tread (its
+    median), any other a riser or clutter (its top, the 90th percentile). Neighbouring bins of
+    alike level are one surface.
+
+    Returns:
+        ``(start, level, bins, flat, gap_before)`` per surface, nearest first: where it starts,
+        its median level, how many bins, whether any bin is flat, and whether empty bins come
+        before it (a riser seen from below, its tread hidden).
+    """
+    if len(s) == 0:
+        return []
+    s0 = float(s.min())
+    b = np.floor((s - s0) / bin_m).astype(np.int64)
+    order = np.lexsort((z, b))
+    b, zs = b[order], z[order]
+    starts = np.flatnonzero(np.r_[True, b[1:] != b[:-1]])
+    n = np.diff(np.r_[starts, len(b)])
+
+    def q(f: float) -> np.ndarray:
+        return zs[starts + np.minimum((n * f).astype(np.int64), n - 1)]
+
+    keep = n >= min_n
+    if not keep.any():
+        return []
+    bins = b[starts][keep]
+    flat = ((q(0.75) - q(0.25)) < flat_m)[keep]
+    lvl = np.where(flat, q(0.5)[keep], q(0.9)[keep])
+    new = np.r_[True, (np.diff(bins) > 1) | (np.abs(np.diff(lvl)) >= same_m)]
+    gid = np.cumsum(new) - 1
+    first = np.flatnonzero(new)
+    count = np.bincount(gid)
+    med = np.array([np.median(lvl[gid == g]) for g in range(len(first))])
+    anyflat = np.bincount(gid, weights=flat.astype(float)) > 0
+    gap = np.r_[True, np.diff(bins)[first[1:] - 1] > 1]
+    return [(s0 + float(bins[i]) * bin_m, float(m), int(c), bool(f), bool(g))
+            for i, m, c, f, g in zip(first, med, count, anyflat, gap, strict=True)]
+
+
+def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardParams,
+           same_m: float = 0.03, consistent: float = 0.35) -> Flight | None:
+    """The longest flight of consistent riser and tread pairs in a profile, or None.
+
+    From a tread one rise above the local floor, each next step must rise
+    ``rise_min_m``..``rise_max_m`` over a run of ``run_min_m``..``run_max_m`` and, from the
+    third, stay within ``consistent`` (a share) of the median rise and run so far. A step
+    needs its tread seen (two flat bins), except from the third on, where a riser alone will
+    do (treads at or above the sensor's eye hide and only their risers show). What breaks
+    the pattern (edge points, a rail, clutter) is passed over; no step within a run's length
+    ends the flight, so the background above the top tread adds nothing.
+    """
+    ev = profile_levels(s, z, same_m=same_m)
+    best: Flight | None = None
+    for i, (s0, l0, nb0, f0, _) in enumerate(ev):
+        floor = next((e[1] for e in ev[:i][::-1] if abs(e[1]) < same_m), 0.0)
+        if not (f0 and nb0 >= 2 and p.rise_min_m <= l0 - floor <= p.rise_max_m):
+            continue
+        # risers where the surfaces change level (midway across what hides the change)
+        at, rises, cur, cur_end = [s0], [l0 - floor], l0, s0 + nb0 * 0.02
+        for s1, l1, nb1, f1, _ in ev[i + 1:]:
+            if abs(l1 - cur) < same_m:
+                cur_end = max(cur_end, s1 + nb1 * 0.02)
+                continue
+            seen = f1 and nb1 >= 2
+            # a tread seen starts past its riser, by what hides the change; a riser alone
+            # (its tread hidden at or above the sensor's eye) is where it starts
+            riser = (cur_end + s1) / 2.0 if seen else s1
+            r, run = l1 - cur, riser - at[-1]
+            hidden = not seen and len(rises) >= 2
+            # the first tread's near edge may hide behind the floor's cells: no least run
+            ok = (p.rise_min_m <= r <= p.rise_max_m and run <= p.run_max_m
+                  and (len(at) == 1 or run >= p.run_min_m) and (seen or hidden))
+            if ok and len(rises) >= 2:
+                mr = float(np.median(rises))
+                ok = abs(r - mr) <= consistent * mr
+                if ok and len(at) >= 4:
+                    mrun = float(np.median(np.diff(at[1:])))
+                    ok = abs(run - mrun) <= consistent * 1.3 * mrun
+            if ok:
+                at.append(riser)
+                rises.append(r)
+                cur, cur_end = l1, s1 + nb1 * 0.02
+            elif s1 - at[-1] > p.run_max_m:
+                break
+        if best is None or len(at) > best.steps:
+            best = Flight(len(at), float(np.median(rises)), at[0], cur)
+    return best
+
+
+def _region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
+                    inside: np.ndarray, keep: np.ndarray,
+                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray, float]:
+    """The returns over a region's cells as a profile away from the user: distance along the
+    line to the region's nearest cell and height, within ``half_width_m`` of that line."""
+    gx, gy = spec.centers()
+    d = np.hypot(gx, gy)
+    r, c = np.unravel_index(np.argmin(np.where(region, d, np.inf)), region.shape)
+    axis = np.array([gx[r, c], gy[r, c]]) / max(float(d[r, c]), 1e-9)
+    sel = inside & keep & region.ravel()[np.where(inside, flat, 0)]
+    xy = pts[sel, :2]
+    lateral = np.abs(xy @ np.array([-axis[1], axis[0]]))
+    near = lateral < half_width_m
+    return xy[near] @ axis, pts[sel, 2][near], float(d[r, c])
+
+
 def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec,
                 cells_grid: np.ndarray | None = None) -> np.ndarray:
     """The unknown cells between the user's floor and a lower region: where the floor ends.
@@ -174,6 +295,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     flat, inside = spec.cells(pts[:, :2])
     h = pts[:, 2]
     tol = cfg.floor_tolerance_m
+    p = detector_params(cfg).floor_hazards
     found: list[FloorHazard] = []
     res = spec.resolution
     claimed = np.zeros(spec.shape, dtype=bool)
@@ -227,7 +349,8 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found = _merge_lower(found, spec.shape)
 
     # raised regions: no floor, returns a little above it (walls' own returns left out)
-    band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~_on_walls(a, cfg)
+    on_walls = _on_walls(a, cfg)
+    band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~on_walls
     med_up, n_up = _medians(flat[band], h[band], size)
     _, _, sd_up = cell_stats(flat[band], h[band], size)
     raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
@@ -255,16 +378,15 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                     lv, st = sorted(alt), alt_st
                     break
         cells = np.argwhere(region)
-        if st is not None:
-            _, rise = st
-            # treads above the scanner show only their risers: count to the flight's top
-            in_region = band & region.ravel()[np.where(inside, flat, 0)]
-            top = float(np.percentile(h[in_region], 99)) if in_region.any() else lv[-1]
-            steps = max(len(lv), int(round(top / rise)))
-            found.append(FloorHazard("stairs_up", cells, steps * rise,
-                                     {"steps": steps, "rise": round(rise, 3)}))
+        # stairs only from consistent riser and tread pairs along the flight's profile
+        ps, pz, _ = _region_profile(region, spec, pts, flat, inside,
+                                    (h > -tol) & (h <= cfg.z_max_m) & ~on_walls)
+        fl = flight(ps, pz, a.floor.offset, p) if st is not None or len(lv) >= 2 else None
+        if fl is not None and fl.steps >= 2:
+            found.append(FloorHazard("stairs_up", cells, fl.top,
+                                     {"steps": fl.steps, "rise": round(fl.rise, 3)}))
             claimed |= region
-            raised_top[region] = steps * rise
+            raised_top[region] = fl.top
         elif lv and lv[0] <= MAX_STEP_UP_M:
             # a platform: most of the region at its lowest level (things may stand on it)
             on_top = np.abs(med_up[idx] - lv[0]) < 0.05
@@ -273,6 +395,22 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                 claimed |= region
                 raised_top[region] = lv[0]
 
+    if a.context.get("setting") == "outdoors":
+        # outdoors the ground tilts: steps are measured across their edges, not against the
+        # floor plane (whose lower parts are no step but the road's slope)
+        found = [f for f in found if f.type not in ("step_up", "step_down")]
+        kerbs = _kerbs(a, p, flat, inside)
+        for f in kerbs:
+            claimed[f.cells[:, 0], f.cells[:, 1]] = True
+        found += kerbs
+    # a flight is not also a ramp: sloped planes through it are its nosings
+    steps = np.zeros(spec.shape, dtype=bool)
+    for f in found:
+        if f.type in ("stairs_up", "stairs_down"):
+            steps[f.cells[:, 0], f.cells[:, 1]] = True
+    near_steps = grow(steps, 2)
+    found = [f for f in found if not f.type.startswith("ramp")
+             or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
     found += _possible_drops(a, cfg, claimed, flat, inside)
     a.context["floor_hazards"] = found
     a.context["structure_cells"] = claimed
@@ -360,13 +498,175 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorH
             continue
         nu = a.frame.axes @ n                       # the normal in the user frame
         downhill = nu[:2] / max(np.linalg.norm(nu[:2]), 1e-9)
+        if not _continuous(pts[:, :2] @ downhill):
+            continue                                # strips along stair nosings: no slope
         centre = pts[:, :2].mean(axis=0)
         going_down = float(downhill @ centre) > 0
         out.append(FloorHazard("ramp_down" if going_down else "ramp_up", np.argwhere(mask),
                                -float(np.ptp(h)) if going_down else float(np.ptp(h)),
-                               {"slope_deg": round(tilt, 1)}))
+                               {"slope_deg": round(tilt, 1),
+                                "gradient_percent": round(100.0 * np.tan(np.radians(tilt)))}))
         claimed |= mask
     return out
+
+
+def _shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
+    """``a`` read at each cell's neighbour ``(row + dr, col + dc)`` (``fill`` off the grid)."""
+    rows, cols = a.shape
+    out = np.full(a.shape, fill, dtype=np.result_type(a.dtype, type(fill)))
+    out[max(-dr, 0):rows - max(dr, 0), max(-dc, 0):cols - max(dc, 0)] = \
+        a[max(dr, 0):rows + min(dr, 0), max(dc, 0):cols + min(dc, 0)]
+    return out
+
+
+KERB_SIDE_SD_M = 0.015       # the ground on each side of a kerb is this flat
+KERB_MIN_CELLS = 8          # a kerb's edge runs at least this many cells ...
+KERB_WIDTH_CELLS = 1.5      # ... as a line: its cells spread this little across it
+KERB_SHADOW_CELLS = 6       # ... the lower side may start this many cells beyond, shadowed
+KERB_SEEN_SHARE = 0.2       # ... and its own cells hold returns at least this often
+KERB_GAP_CELLS = 2          # ... or after an unseen gap this narrow
+KERB_BEYOND_CELLS = 6       # ... and what lies this far beyond each side stays at its level
+KERB_RANGE_M = 12.0         # kerbs are looked for this close (far lidar rings are sparse)
+
+
+def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
+           inside: np.ndarray) -> list[FloorHazard]:
+    """Kerbs and steps of real ground, measured across their edge from the local ground on
+    each side (a tilted road or pavement, not the floor plane): for every cell and each of
+    four directions, the returns of the two cells before it and of two cells beyond the
+    next must each lie flat (within KERB_SIDE_SD_M); their mean heights then differ by the
+    kerb's height. A slope changes little across a cell and makes no such edge.
+    """
+    spec = a.grid.spec
+    size = spec.shape[0] * spec.shape[1]
+    h = a.full_user_points[:, 2]
+    near_ground = inside & (np.abs(h) < 0.5)
+    n, mean, sd = cell_stats(flat[near_ground], h[near_ground], size)
+    n = n.reshape(spec.shape)
+    s1 = np.nan_to_num(mean * n.ravel()).reshape(spec.shape)
+    s2 = np.nan_to_num((sd * sd + mean * mean) * n.ravel()).reshape(spec.shape)
+    g = mean.reshape(spec.shape)
+    gx, gy = spec.centers()
+    dist = np.hypot(gx, gy)
+    sensor_h = float(a.floor.offset)
+    # where the ground is seen densely (most cells around hold returns) a gap is a shadow;
+    # where it is seen in rings (a lidar far off) gaps are the rings' own
+    seen = (n > 0).astype(float)
+    dense = sum(_shifted(seen, dr, dc, 0.0) for dr in range(-2, 3) for dc in range(-2, 3)) \
+        >= 0.5 * 25
+    side_cells = max(1, int(round(p.kerb_side_m / spec.resolution)))
+    edges = np.zeros(spec.shape, dtype=bool)
+    jump = np.full(spec.shape, np.nan)
+
+    cache: dict[tuple[int, int, int, int], np.ndarray] = {}
+
+    def at(which: int, dr: int, dc: int, k: int) -> np.ndarray:
+        key = (which, dr, dc, k)
+        if key not in cache:
+            src, fill = ((n, 0.0), (s1, 0.0), (s2, 0.0), (g, np.nan))[which]
+            cache[key] = _shifted(src, k * dr, k * dc, fill)
+        return cache[key]
+
+    def side(dr: int, dc: int, ks: range) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        nn = sum(at(0, dr, dc, k) for k in ks)
+        ss = sum(at(1, dr, dc, k) for k in ks)
+        qq = sum(at(2, dr, dc, k) for k in ks)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m = ss / nn
+            return nn, m, np.sqrt(np.maximum(qq / nn - m * m, 0.0))
+
+    for (dr, dc), gap, far in itertools.product(((0, 1), (1, 0), (1, 1), (1, -1)),
+                                                 range(KERB_SHADOW_CELLS + 1), (True, False)):
+        # the lower side may lie in the step's shadow for a few cells: skip them
+        ga, gb = (0, gap) if far else (gap, 0)
+        away = np.sign(dr * gy + dc * gx)              # +1 where the direction leads away
+        a0, a1 = -side_cells + 1 - ga, -ga             # side A: cells a0..a1
+        b0, b1 = 2 + gb, side_cells + 1 + gb           # side B: cells b0..b1
+        na, ma, va = side(dr, dc, range(a0, a1 + 1))
+        nb, mb, vb = side(dr, dc, range(b0, b1 + 1))
+        # beyond each side, what is seen stays at that side's level: a slope (or a lidar's
+        # rings on it, seen across the gaps between them) keeps changing
+        nc, mc, _ = side(dr, dc, range(b1 + 1, b1 + 1 + KERB_BEYOND_CELLS))
+        nd, md, _ = side(dr, dc, range(a0 - KERB_BEYOND_CELLS, a0))
+        # what lies between is unseen (a shadow), or is the one cell of the step's face
+        between = sum((at(0, dr, dc, k) for k in range(a1 + 1, b0)), np.zeros(spec.shape))
+        mid_n, mid_m = at(0, dr, dc, 1), at(3, dr, dc, 1)
+        mid_sd = np.sqrt(np.maximum(np.nan_to_num(at(2, dr, dc, 1) / np.maximum(mid_n, 1)
+                                                  - mid_m * mid_m), 0.0))
+        with np.errstate(invalid="ignore"):
+            j = mb - ma
+            # each side's own tilt, carried across the edge: a slope explains its change
+            tilt = (np.nan_to_num(at(3, dr, dc, a1) - at(3, dr, dc, a0))
+                    + np.nan_to_num(at(3, dr, dc, b1) - at(3, dr, dc, b0)))
+            carried = tilt / 2.0 / max(side_cells - 1, 1) * (b0 + b1 - a0 - a1) / 2.0
+            good = ((na >= 2) & (nb >= 2) & (va < KERB_SIDE_SD_M) & (vb < KERB_SIDE_SD_M)
+
+                    & ((nc == 0) | (np.abs(mc - mb) < 0.35 * np.abs(j)))
+                    & ((nd == 0) | (np.abs(md - ma) < 0.35 * np.abs(j)))
+                    & (np.abs(j) >= p.min_step_m) & (np.abs(j) <= p.max_step_up_m)
+                    & (np.abs(carried) < 0.5 * np.abs(j))
+                    & ((between == 0) | (gap == 0)))
+            if gap > KERB_GAP_CELLS:
+                # across a wider unseen stretch only a shadow: behind a step down, on its
+                # far, lower side, about as long as the step casts it from the sensor's
+                # height (a wider gap, say between a lidar's rings, shows no step)
+                cast = dist * np.abs(j) / np.maximum(sensor_h - np.abs(j), 0.1)
+                good &= (j * away < 0) & (gap * spec.resolution <= 1.5 * cast
+                                          + spec.resolution) & dense
+            if gap == 0:
+                # sharp: the one cell between is unseen, holds the face (its returns spread
+                # over the rise) or lies at one side's level; a slope's lies halfway, flat
+                level = np.minimum(np.abs(mid_m - ma), np.abs(mid_m - mb))
+                good &= ((mid_n == 0) | (mid_sd >= 0.25 * np.abs(j))
+                         | (np.nan_to_num(level, nan=0.0) <= 0.25 * np.abs(j)))
+        # the edge is the cell beside the higher side; its height is signed going away
+        # from the user
+        k = np.where(j > 0, 1 + gb, -ga)
+        for kk in np.unique(k[good]) if good.any() else []:
+            sel = good & (k == kk)
+            mid = _shifted(sel, -int(kk) * dr, -int(kk) * dc, False).astype(bool)
+            signed = _shifted(np.where(sel, j * away, np.nan), -int(kk) * dr, -int(kk) * dc,
+                              np.nan)
+            jump = np.where(mid & ~edges, signed, jump)
+            edges |= mid
+    edges &= dist <= KERB_RANGE_M
+    labels, count = components(edges, diagonal=True)
+    out = []
+    walkable = a.grid.cells == WALKABLE
+    sizes = np.bincount(labels[labels >= 0], minlength=count)
+    for k in np.flatnonzero(sizes >= KERB_MIN_CELLS):
+        region = labels == k
+        rc = np.argwhere(region).astype(float)
+        spread = np.sqrt(np.linalg.eigvalsh(np.cov((rc - rc.mean(axis=0)).T)))
+        if spread[0] > KERB_WIDTH_CELLS or spread[1] * 3.5 < KERB_MIN_CELLS:
+            continue                        # a kerb is a line at least KERB_MIN_CELLS long
+        if np.mean(n[region] > 0) < KERB_SEEN_SHARE:
+            continue                        # measured across unseen ground: no edge seen
+        js = jump[region]
+        js = js[np.isfinite(js)]
+        up, down = int((js > 0).sum()), int((js < 0).sum())
+        if max(up, down) < 0.8 * len(js):
+            continue                        # rises and falls mixed: rough ground, no kerb
+        height = float(np.median(js[js > 0] if up > down else js[js < 0]))
+        if np.subtract(*np.percentile(np.abs(js), [75, 25])) > 0.03:
+            continue                        # no one height along it
+        # its cells: the edge off the walkable floor (the face, the shadow), so that the map
+        # keeps the pavement up to it walkable
+        off = region & ~walkable
+        cells = np.argwhere(off if off.sum() >= 3 else region)
+        out.append(FloorHazard("step_up" if height > 0 else "step_down", cells, height,
+                               {"kerb": True}))
+    return out
+
+
+def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25) -> bool:
+    """Whether a sloped plane's returns cover its length along the slope without gaps, as a
+    ramp's do; a plane through a flight's nosings holds strips a tread apart."""
+    if len(along) == 0:
+        return False
+    b = np.floor((along - along.min()) / bin_m).astype(np.int64)
+    occupied = np.bincount(b) > 0
+    return bool(np.mean(~occupied) <= max_empty)
 
 
 def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat: np.ndarray,

@@ -111,3 +111,21 @@ def test_indoors_outdoors_or_unknown_from_evidence(config):
     assert analysis(scene_path("seminar_room")).model["setting"] == "indoors"
     kerb = analysis(scene_path("outdoor_kerb")).model
     assert kerb["setting"] == "outdoors" and kerb["floor"]["kind"] == "ground"
+
+
+def test_the_floor_is_what_the_user_stands_on_not_the_lowest_plane(config):
+    """A pavement round the foot and a larger road 15 cm lower beyond a kerb: the floor is
+    the pavement (the road is the hazard), and the road's extent makes it outdoors."""
+    g = np.arange(-12.0, 12.0, 0.05)
+    x, y = np.meshgrid(g, g)
+    x, y = x.ravel(), y.ravel()
+    pavement = x < 2.5
+    z = np.where(pavement, -0.75, -0.90)
+    pts = np.stack([x, y, z], axis=1) + np.random.default_rng(0).normal(0, 0.003, (len(x), 3))
+    keep = np.hypot(x, y) > 0.3
+    model = understand(pts[keep], config.analysis, source={"kind": "file", "name": "kerb"}).model
+    assert model["sensor_height"] == pytest.approx(0.75, abs=0.01)
+    assert model["setting"] == "outdoors"
+    downs = [h for h in model["hazards"] if h["type"] in ("step_down", "drop_off")]
+    assert downs and min(h["distance"] for h in downs) == pytest.approx(2.5, abs=0.25)
+    assert min(downs, key=lambda h: h["distance"])["height"] == pytest.approx(-0.15, abs=0.02)

@@ -79,3 +79,72 @@ def test_severity_rises_with_nearness_and_ahead():
     assert severity("ramp_up", 6.0, 10.0) == "info"
     assert severity("step_up", 1.0, 0.0) == "warning"         # near ahead, but no drop
     assert severity("step_up", 1.0, 90.0) == "info"           # beside, not a drop
+
+
+def _profile(treads, run=0.28, first=0.55, noise=0.004, per_m=400, seed=0):
+    """Returns along a flight's profile: the floor, then a tread of ``run`` at each height."""
+    rng = np.random.default_rng(seed)
+    s = [np.linspace(0.2, first, int((first - 0.2) * per_m))]
+    z = [np.zeros(len(s[0]))]
+    for k, level in enumerate(treads):
+        a = first + k * run
+        s.append(np.linspace(a, a + run, int(run * per_m)))
+        z.append(np.full(len(s[-1]), level))
+    s, z = np.concatenate(s), np.concatenate(z)
+    return s, z + rng.normal(0.0, noise, len(z))
+
+
+@pytest.fixture(scope="module")
+def fp(config):
+    from app.understanding.params import detector_params
+
+    return detector_params(config.analysis).floor_hazards
+
+
+def test_a_flight_counts_its_consistent_riser_and_tread_pairs(fp):
+    from app.understanding.floorhazards import flight
+
+    s, z = _profile([0.094 * (k + 1) for k in range(5)])
+    # the background above the top tread: a wall and clutter at odd heights
+    rng = np.random.default_rng(1)
+    bs = rng.uniform(2.0, 3.0, 300)
+    s, z = np.r_[s, bs], np.r_[z, 0.47 + rng.uniform(0.1, 0.3, 300)]
+    fl = flight(s, z, 0.59, fp)
+    assert fl is not None and fl.steps == 5
+    assert fl.rise == pytest.approx(0.094, abs=0.01)
+    assert fl.first_riser == pytest.approx(0.55, abs=0.05)
+
+
+def test_a_kerb_or_a_slope_is_no_flight(fp):
+    from app.understanding.floorhazards import flight
+
+    s, z = _profile([0.075])                       # a kerb: one level up, a pavement
+    s2 = np.linspace(0.83, 3.0, 900)
+    s, z = np.r_[s, s2], np.r_[z, 0.075 + 0.03 * (s2 - 0.83)]   # ... that slopes gently
+    fl = flight(s, z, 0.75, fp)
+    assert fl is None or fl.steps < 2
+    ramp = np.linspace(0.3, 3.0, 1200)
+    fl = flight(ramp, 0.1 * ramp, 0.75, fp)        # a 10 % slope
+    assert fl is None or fl.steps < 2
+
+
+def test_rises_out_of_range_or_inconsistent_end_the_flight(fp):
+    from app.understanding.floorhazards import flight
+
+    fl = flight(*_profile([0.30, 0.60, 0.90]), 0.75, fp)         # 30 cm "rises": furniture
+    assert fl is None or fl.steps < 2
+    fl = flight(*_profile([0.10, 0.20, 0.30, 0.50]), 0.75, fp)   # a 20 cm jump after 10s
+    assert fl is not None and fl.steps == 3
+
+
+def test_unknown_floor_kerbs_and_slopes_are_said_as_such(config):
+    from app.phrasing import Phraser
+
+    say = Phraser.from_config(config.speech).hazard
+    where = {"distance": 1.4, "bearing_deg": 0.0, "severity": "warning"}
+    assert say({"type": "drop_off", "unknown_floor": True, "height": 0.0, **where}) \
+        .startswith("Unknown floor")
+    assert say({"type": "step_down", "kerb": True, "height": -0.08, **where}) \
+        .startswith("Kerb down")
+    assert "12 percent slope" in say({"type": "ramp_up", "gradient_percent": 12,
+                                      "height": 0.1, **where})
