@@ -154,11 +154,37 @@ analysis:
       drop_range_m: 4.0
       # Cells of nothing after a floor edge that make a possible drop.
       empty_run_cells: 3
-      # Ground tilted more than this (degrees) is a slope, said with its gradient.
+      # A plane tilted more than this (degrees), up to ramp_max_deg, is a slope (a ramp),
+      # said with its gradient.
       slope_min_deg: 2.0
-      # A step's or kerb's height is measured from the local ground this far (metres) on
-      # each side of its edge.
+      # A floor edge followed by nothing is a possible drop only when the floor runs up to it:
+      # this many cells before it ...
+      runup_cells: 4
+      # ... each with at least this many floor returns ...
+      runup_returns: 2
+      # ... along at least this share of the edge ...
+      runup_share: 0.5
+      # ... and no floor seen this many cells beyond it; else it is unknown floor.
+      beyond_cells: 20
+      # Outdoors a step's or kerb's height is measured from the local ground this far
+      # (metres) on each side of its edge ...
       kerb_side_m: 0.3
+      # ... each side flat within this (metres).
+      kerb_side_sd_m: 0.015
+      # A kerb's edge runs at least this many cells ...
+      kerb_min_cells: 8
+      # ... as a line whose cells spread no more than this many cells across it.
+      kerb_width_cells: 1.5
+      # The lower side of a step down may lie in its shadow for up to this many cells ...
+      kerb_shadow_cells: 6
+      # ... while any unseen gap up to this many cells is bridged.
+      kerb_gap_cells: 2
+      # The ground this many cells beyond each side stays at that side's level.
+      kerb_beyond_cells: 6
+      # At least this share of a kerb's edge cells hold returns (an edge seen, not guessed).
+      kerb_seen_share: 0.2
+      # Kerbs are looked for this close to the user (metres).
+      kerb_range_m: 12.0
     # Doors in the wall lines: open only where beams went through, a gap hidden behind
     # furniture at most a possible door.
     openings:

@@ -22,22 +22,6 @@ from app.understanding.params import FloorHazardParams, detector_params
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
 from app.vocabulary import HazardType, is_ahead
 
-MIN_STEP_M = 0.045          # a level change smaller than this is no step
-RISE_RANGE = (0.08, 0.25)   # a stair riser
-MAX_STEP_UP_M = 0.32        # a platform higher than this is furniture, not a step
-MIN_RAISED_AREA_M2 = 0.45
-RAISED_BAND_M = 1.0         # returns up to this height describe a raised surface
-DEEP_M = 0.3                # a surface this far below counts even where its edge is hidden
-MERGE_CELLS = 5             # lower cells this close belong to one hazard
-FLAT_SD_M = 0.03            # a cell whose returns spread less than this is a level surface
-CEILING_FREE_M = 1.8        # returns above this height do not hide a drop (the ceiling)
-DROP_RANGE_M = 4.0          # possible drops are looked for this close (scan rings are dense)
-EMPTY_RUN = 3               # cells of nothing after a floor edge that make a possible drop
-RUNUP_CELLS = 4             # floor cells before an edge that show the floor runs up to it
-RUNUP_RETURNS = 2           # ... each with at least this many floor returns
-RUNUP_SHARE = 0.5           # ... along at least this share of the edge
-BEYOND_CELLS = 20           # ... and no floor seen this many cells beyond the empty run
-
 
 @dataclass
 class FloorHazard:
@@ -101,16 +85,17 @@ def peak_levels(values: np.ndarray, weights: np.ndarray, bin_m: float = 0.02,
     return [lo + (i + 0.5) * bin_m for i in peaks]
 
 
-def _stairs(lv: list[float], hidden_first: bool = False) -> tuple[int, float] | None:
+def _stairs(lv: list[float], p: FloorHazardParams,
+            hidden_first: bool = False) -> tuple[int, float] | None:
     """Steps and rise when the levels (ordered away from the floor) form a flight.
 
     A level may be hidden behind the tread in front of it, so the rises between the levels
-    seen must be whole multiples (within a fifth) of one rise in ``RISE_RANGE``.
+    seen must be whole multiples (within a fifth) of one rise in ``rise_min_m``..``rise_max_m``.
     """
     if len(lv) < 2:
         return None
     rises = np.abs(np.diff(np.r_[0.0, lv]))
-    single = rises[(rises >= RISE_RANGE[0]) & (rises <= RISE_RANGE[1])]
+    single = rises[(rises >= p.rise_min_m) & (rises <= p.rise_max_m)]
     if len(single) == 0:
         return None
     rise = float(np.median(single))
@@ -300,7 +285,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     res = spec.resolution
     claimed = np.zeros(spec.shape, dtype=bool)
 
-    ramps = _ramps(a, cfg, claimed)
+    ramps = _ramps(a, cfg, p, claimed)
     found += ramps
 
     # lower regions: cells whose returns lie below the floor; near ones merged into one
@@ -310,47 +295,47 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     floor_n = grid.floor.ravel()
     lower = ((n_below >= 2) & (n_below > floor_n)).reshape(spec.shape) & ~claimed
     walkable = grid.cells == WALKABLE
-    labels, count = components(grow(lower, MERGE_CELLS) & ~walkable, diagonal=True)
+    labels, count = components(grow(lower, p.merge_cells) & ~walkable, diagonal=True)
     for k in range(count):
         region = (labels == k) & lower
         if region.sum() < 3:
             continue
-        touches = _touching(grow(region, MERGE_CELLS), walkable)
+        touches = _touching(grow(region, p.merge_cells), walkable)
         idx = np.flatnonzero(region.ravel())
-        use = idx[sd_below[idx] < FLAT_SD_M]          # horizontal surfaces only, no faces
+        use = idx[sd_below[idx] < p.flat_sd_m]          # horizontal surfaces only, no faces
         if len(use) < 2:
             continue
         lv = sorted(levels(med_below[use], n_below[use].astype(float), min_cells=6),
                     reverse=True)
-        if not lv or abs(lv[0]) < MIN_STEP_M:
+        if not lv or abs(lv[0]) < p.min_step_m:
             continue
-        if not touches and (abs(lv[-1]) < DEEP_M or region.sum() < 10):
+        if not touches and (abs(lv[-1]) < p.deep_m or region.sum() < 10):
             continue
         edge = _edge_cells(region, walkable, spec, grid.cells)
         cells = np.concatenate([np.argwhere(region), edge])
-        st = _stairs(lv)
+        st = _stairs(lv, p)
         if st is not None:
             steps, rise = st
             found.append(FloorHazard("stairs_down", cells, -steps * rise,
                                      {"steps": steps, "rise": round(rise, 3)}))
-        elif len(lv) >= 2 and lv[0] - lv[-1] >= MIN_STEP_M:
+        elif len(lv) >= 2 and lv[0] - lv[-1] >= p.min_step_m:
             # a lower floor with a deeper drop in it (a sunken area with a stairwell): one
             # hazard at each edge, each as deep as its own level
             med = med_below.reshape(spec.shape)
             deep = region & (med < lv[0] - 0.05)
             shallow = np.concatenate([np.argwhere(region & ~deep), edge])
-            found.append(FloorHazard(_down_type(lv[0]), shallow, lv[0], {}))
-            found.append(FloorHazard(_down_type(lv[-1]), np.argwhere(deep), lv[-1],
+            found.append(FloorHazard(_down_type(lv[0], p), shallow, lv[0], {}))
+            found.append(FloorHazard(_down_type(lv[-1], p), np.argwhere(deep), lv[-1],
                                      {"below": round(lv[0], 3)}))
         else:
-            found.append(FloorHazard(_down_type(lv[-1]), cells, lv[-1], {}))
+            found.append(FloorHazard(_down_type(lv[-1], p), cells, lv[-1], {}))
         claimed[cells[:, 0], cells[:, 1]] = True
 
     found = _merge_lower(found, spec.shape)
 
     # raised regions: no floor, returns a little above it (walls' own returns left out)
     on_walls = _on_walls(a, cfg)
-    band = inside & (h > cfg.obstacle_min_height_m) & (h <= RAISED_BAND_M) & ~on_walls
+    band = inside & (h > cfg.obstacle_min_height_m) & (h <= p.raised_band_m) & ~on_walls
     med_up, n_up = _medians(flat[band], h[band], size)
     _, _, sd_up = cell_stats(flat[band], h[band], size)
     raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
@@ -359,21 +344,21 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     for k in range(count):
         region = (labels == k) & raised
         area = region.sum() * res * res
-        if area < MIN_RAISED_AREA_M2:
+        if area < p.min_raised_area_m2:
             continue
         rows, cols = np.nonzero(region)
         if min(np.ptp(rows), np.ptp(cols)) + 1 < 0.5 / res:
             continue
         idx = np.flatnonzero(region.ravel())
         # treads (flat cells) tell the levels; riser cells spread over a rise
-        flat_idx = idx[sd_up[idx] < FLAT_SD_M]
+        flat_idx = idx[sd_up[idx] < p.flat_sd_m]
         lv = sorted(levels(med_up[idx], n_up[idx].astype(float)))
-        st = _stairs(lv)
+        st = _stairs(lv, p)
         if st is None:
             for alt in (levels(med_up[flat_idx], n_up[flat_idx].astype(float))
                         if len(flat_idx) >= 3 else [],
                         peak_levels(med_up[idx], n_up[idx].astype(float))):
-                alt_st = _stairs(sorted(alt), hidden_first=True)
+                alt_st = _stairs(sorted(alt), p, hidden_first=True)
                 if alt_st is not None:
                     lv, st = sorted(alt), alt_st
                     break
@@ -387,7 +372,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                                      {"steps": fl.steps, "rise": round(fl.rise, 3)}))
             claimed |= region
             raised_top[region] = fl.top
-        elif lv and lv[0] <= MAX_STEP_UP_M:
+        elif lv and lv[0] <= p.max_step_up_m:
             # a platform: most of the region at its lowest level (things may stand on it)
             on_top = np.abs(med_up[idx] - lv[0]) < 0.05
             if np.mean(on_top) >= 0.6:
@@ -411,7 +396,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     near_steps = grow(steps, 2)
     found = [f for f in found if not f.type.startswith("ramp")
              or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
-    found += _possible_drops(a, cfg, claimed, flat, inside)
+    found += _possible_drops(a, cfg, p, claimed, flat, inside)
     a.context["floor_hazards"] = found
     a.context["structure_cells"] = claimed
     a.context["raised_top"] = raised_top
@@ -420,9 +405,9 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
 
 
-def _down_type(height: float) -> HazardType:
-    """A step down up to MAX_STEP_UP_M deep, deeper a drop-off."""
-    return "step_down" if abs(height) <= MAX_STEP_UP_M else "drop_off"
+def _down_type(height: float, p: FloorHazardParams) -> HazardType:
+    """A step down up to ``max_step_up_m`` deep, deeper a drop-off."""
+    return "step_down" if abs(height) <= p.max_step_up_m else "drop_off"
 
 
 def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[FloorHazard]:
@@ -463,7 +448,8 @@ def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
     return on
 
 
-def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorHazard]:
+def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams,
+           claimed: np.ndarray) -> list[FloorHazard]:
     """Sloped planes beside the floor, gentler than ``ramp_max_deg``."""
     out = []
     spec = a.grid.spec
@@ -473,7 +459,7 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorH
             continue
         n = p.oriented(z).normal
         tilt = float(np.degrees(np.arccos(np.clip(n @ z, -1, 1))))
-        if not 2.0 <= tilt <= cfg.ramp_max_deg:
+        if not fp.slope_min_deg <= tilt <= cfg.ramp_max_deg:
             continue
         pts = a.user_points[p.inliers]
         pts = pts[(np.abs(pts[:, 2]) > cfg.floor_tolerance_m) & (pts[:, 2] > -1.0)
@@ -492,7 +478,7 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray) -> list[FloorH
         keep = mask.ravel()[np.where(inside, flat, 0)] & inside
         pts = pts[keep]
         h = pts[:, 2]
-        if mask.sum() < 6 or np.ptp(h) < MIN_STEP_M:
+        if mask.sum() < 6 or np.ptp(h) < fp.min_step_m:
             continue
         if not _touching(mask, a.grid.cells == WALKABLE):
             continue
@@ -519,14 +505,6 @@ def _shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
     return out
 
 
-KERB_SIDE_SD_M = 0.015       # the ground on each side of a kerb is this flat
-KERB_MIN_CELLS = 8          # a kerb's edge runs at least this many cells ...
-KERB_WIDTH_CELLS = 1.5      # ... as a line: its cells spread this little across it
-KERB_SHADOW_CELLS = 6       # ... the lower side may start this many cells beyond, shadowed
-KERB_SEEN_SHARE = 0.2       # ... and its own cells hold returns at least this often
-KERB_GAP_CELLS = 2          # ... or after an unseen gap this narrow
-KERB_BEYOND_CELLS = 6       # ... and what lies this far beyond each side stays at its level
-KERB_RANGE_M = 12.0         # kerbs are looked for this close (far lidar rings are sparse)
 
 
 def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
@@ -534,7 +512,7 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
     """Kerbs and steps of real ground, measured across their edge from the local ground on
     each side (a tilted road or pavement, not the floor plane): for every cell and each of
     four directions, the returns of the two cells before it and of two cells beyond the
-    next must each lie flat (within KERB_SIDE_SD_M); their mean heights then differ by the
+    next must each lie flat (within ``kerb_side_sd_m``); their mean heights then differ by the
     kerb's height. A slope changes little across a cell and makes no such edge.
     """
     spec = a.grid.spec
@@ -576,7 +554,7 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
             return nn, m, np.sqrt(np.maximum(qq / nn - m * m, 0.0))
 
     for (dr, dc), gap, far in itertools.product(((0, 1), (1, 0), (1, 1), (1, -1)),
-                                                 range(KERB_SHADOW_CELLS + 1), (True, False)):
+                                                 range(p.kerb_shadow_cells + 1), (True, False)):
         # the lower side may lie in the step's shadow for a few cells: skip them
         ga, gb = (0, gap) if far else (gap, 0)
         away = np.sign(dr * gy + dc * gx)              # +1 where the direction leads away
@@ -586,8 +564,8 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
         nb, mb, vb = side(dr, dc, range(b0, b1 + 1))
         # beyond each side, what is seen stays at that side's level: a slope (or a lidar's
         # rings on it, seen across the gaps between them) keeps changing
-        nc, mc, _ = side(dr, dc, range(b1 + 1, b1 + 1 + KERB_BEYOND_CELLS))
-        nd, md, _ = side(dr, dc, range(a0 - KERB_BEYOND_CELLS, a0))
+        nc, mc, _ = side(dr, dc, range(b1 + 1, b1 + 1 + p.kerb_beyond_cells))
+        nd, md, _ = side(dr, dc, range(a0 - p.kerb_beyond_cells, a0))
         # what lies between is unseen (a shadow), or is the one cell of the step's face
         between = sum((at(0, dr, dc, k) for k in range(a1 + 1, b0)), np.zeros(spec.shape))
         mid_n, mid_m = at(0, dr, dc, 1), at(3, dr, dc, 1)
@@ -599,14 +577,14 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
             tilt = (np.nan_to_num(at(3, dr, dc, a1) - at(3, dr, dc, a0))
                     + np.nan_to_num(at(3, dr, dc, b1) - at(3, dr, dc, b0)))
             carried = tilt / 2.0 / max(side_cells - 1, 1) * (b0 + b1 - a0 - a1) / 2.0
-            good = ((na >= 2) & (nb >= 2) & (va < KERB_SIDE_SD_M) & (vb < KERB_SIDE_SD_M)
+            good = ((na >= 2) & (nb >= 2) & (va < p.kerb_side_sd_m) & (vb < p.kerb_side_sd_m)
 
                     & ((nc == 0) | (np.abs(mc - mb) < 0.35 * np.abs(j)))
                     & ((nd == 0) | (np.abs(md - ma) < 0.35 * np.abs(j)))
                     & (np.abs(j) >= p.min_step_m) & (np.abs(j) <= p.max_step_up_m)
                     & (np.abs(carried) < 0.5 * np.abs(j))
                     & ((between == 0) | (gap == 0)))
-            if gap > KERB_GAP_CELLS:
+            if gap > p.kerb_gap_cells:
                 # across a wider unseen stretch only a shadow: behind a step down, on its
                 # far, lower side, about as long as the step casts it from the sensor's
                 # height (a wider gap, say between a lidar's rings, shows no step)
@@ -629,18 +607,18 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
                               np.nan)
             jump = np.where(mid & ~edges, signed, jump)
             edges |= mid
-    edges &= dist <= KERB_RANGE_M
+    edges &= dist <= p.kerb_range_m
     labels, count = components(edges, diagonal=True)
     out = []
     walkable = a.grid.cells == WALKABLE
     sizes = np.bincount(labels[labels >= 0], minlength=count)
-    for k in np.flatnonzero(sizes >= KERB_MIN_CELLS):
+    for k in np.flatnonzero(sizes >= p.kerb_min_cells):
         region = labels == k
         rc = np.argwhere(region).astype(float)
         spread = np.sqrt(np.linalg.eigvalsh(np.cov((rc - rc.mean(axis=0)).T)))
-        if spread[0] > KERB_WIDTH_CELLS or spread[1] * 3.5 < KERB_MIN_CELLS:
-            continue                        # a kerb is a line at least KERB_MIN_CELLS long
-        if np.mean(n[region] > 0) < KERB_SEEN_SHARE:
+        if spread[0] > p.kerb_width_cells or spread[1] * 3.5 < p.kerb_min_cells:
+            continue                        # a kerb is a line at least kerb_min_cells long
+        if np.mean(n[region] > 0) < p.kerb_seen_share:
             continue                        # measured across unseen ground: no edge seen
         js = jump[region]
         js = js[np.isfinite(js)]
@@ -669,42 +647,42 @@ def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25)
     return bool(np.mean(~occupied) <= max_empty)
 
 
-def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat: np.ndarray,
-                    inside: np.ndarray) -> list[FloorHazard]:
-    """Floor edges followed, away from the scanner, by EMPTY_RUN cells with no return at all.
+def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
+                    claimed: np.ndarray, flat: np.ndarray, inside: np.ndarray) -> list[FloorHazard]:
+    """Floor edges followed, away from the scanner, by ``empty_run_cells`` cells with no return.
 
     Such an edge is a possible drop-off with evidence (``"edge"``, may be urgent) only when
-    the floor runs up to it (RUNUP_CELLS dense floor cells before it) and no floor is seen
+    the floor runs up to it (``runup_cells`` dense floor cells before it) and no floor is seen
     beyond it; otherwise the floor's returns are merely sparse or missing there: unknown
     floor (``"none"``, never urgent), given once, for the nearest such stretch ahead.
     """
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
-    low = inside & (a.full_user_points[:, 2] < CEILING_FREE_M)
+    low = inside & (a.full_user_points[:, 2] < p.ceiling_free_m)
     any_return = (np.bincount(flat[low], minlength=size) > 0).reshape(spec.shape)
     gx, gy = spec.centers()
     dist = np.hypot(gx, gy)
-    walk = (grid.cells == WALKABLE) & (dist <= DROP_RANGE_M) & (dist > 0.3)
+    walk = (grid.cells == WALKABLE) & (dist <= p.drop_range_m) & (dist > 0.3)
     ux, uy = gx / np.maximum(dist, 1e-9), gy / np.maximum(dist, 1e-9)
     res = spec.resolution
     empty_all = np.ones(spec.shape, dtype=bool)
     rows, cols = np.indices(spec.shape)
-    for k in range(1, EMPTY_RUN + 1):
+    for k in range(1, p.empty_run_cells + 1):
         r = np.clip(np.round(rows + uy * k).astype(int), 0, spec.shape[0] - 1)
         c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
         empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
-    edge = walk & empty_all & ~grow(claimed, 2 * MERGE_CELLS)
-    # the floor running up to the edge: RUNUP_CELLS cells before it, toward the user, all
-    # floor with at least RUNUP_RETURNS returns each (sparse or patchy floor is no evidence)
+    edge = walk & empty_all & ~grow(claimed, 2 * p.merge_cells)
+    # the floor running up to the edge: ``runup_cells`` cells before it, toward the user, all
+    # floor with at least ``runup_returns`` returns each (sparse or patchy floor is no evidence)
     runup = np.ones(spec.shape, dtype=bool)
-    for k in range(1, RUNUP_CELLS + 1):
+    for k in range(1, p.runup_cells + 1):
         r = np.clip(np.round(rows - uy * k).astype(int), 0, spec.shape[0] - 1)
         c = np.clip(np.round(cols - ux * k).astype(int), 0, spec.shape[1] - 1)
-        runup &= (grid.cells[r, c] == WALKABLE) & (grid.floor[r, c] >= RUNUP_RETURNS)
+        runup &= (grid.cells[r, c] == WALKABLE) & (grid.floor[r, c] >= p.runup_returns)
     # ... and no floor beyond it: floor seen again further along the beams means the gap is
     # missing returns (a dark patch, grazing beams), not a drop
-    for k in range(EMPTY_RUN + 1, EMPTY_RUN + BEYOND_CELLS + 1):
+    for k in range(p.empty_run_cells + 1, p.empty_run_cells + p.beyond_cells + 1):
         r = np.round(rows + uy * k).astype(int)
         c = np.round(cols + ux * k).astype(int)
         ok = (r >= 0) & (r < spec.shape[0]) & (c >= 0) & (c < spec.shape[1])
@@ -724,7 +702,7 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         cells = np.argwhere(region)
         # the hazard is the unknown band beyond the edge
         band = []
-        for step in range(1, EMPTY_RUN + 1):
+        for step in range(1, p.empty_run_cells + 1):
             rr = np.round(cells[:, 0] + uy[region] * step).astype(int)
             cc = np.round(cells[:, 1] + ux[region] * step).astype(int)
             band.append(np.stack([rr, cc], axis=1))
@@ -737,7 +715,7 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, claimed: np.ndarray, flat:
         # the depth is not known: height 0 with "possible" set, said as a possible drop when
         # the floor runs up to the edge, else as unknown floor (never urgent: see severity)
         cells = np.concatenate(band)
-        if np.mean(runup[region]) >= RUNUP_SHARE:
+        if np.mean(runup[region]) >= p.runup_share:
             out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True,
                                                            "evidence": "edge"}))
             continue

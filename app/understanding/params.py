@@ -35,7 +35,19 @@ class FloorHazardParams:
     drop_range_m: float = _rng(0.5, 30)            # possible drops looked for this close
     empty_run_cells: int = _rng(1, 50)             # empty cells after an edge: a possible drop
     slope_min_deg: float = _rng(0, 45)             # ground tilted more than this is a slope
+    runup_cells: int = _rng(1, 50)                 # floor cells before an edge: runs up to it
+    runup_returns: int = _rng(1, 1000)             # ... each with this many floor returns
+    runup_share: float = _rng(0, 1)                # ... along this share of the edge
+    beyond_cells: int = _rng(0, 200)               # ... and no floor this far beyond it
     kerb_side_m: float = _rng(0.05, 2)             # local ground measured this far each side
+    kerb_side_sd_m: float = _rng(0.001, 0.2)       # ... and flat within this
+    kerb_min_cells: int = _rng(1, 1000)            # a kerb's edge runs this many cells ...
+    kerb_width_cells: float = _rng(0.1, 20)        # ... as a line this thin
+    kerb_shadow_cells: int = _rng(0, 50)           # its lower side may be shadowed this far
+    kerb_gap_cells: int = _rng(0, 50)              # any unseen gap this narrow is bridged
+    kerb_beyond_cells: int = _rng(0, 50)           # ground this far beyond keeps each level
+    kerb_seen_share: float = _rng(0, 1)            # the edge's own cells seen this often
+    kerb_range_m: float = _rng(0.5, 100)           # kerbs are looked for this close
 
 
 @dataclass(frozen=True)
