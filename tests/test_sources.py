@@ -6,6 +6,7 @@ import json
 import shutil
 
 import numpy as np
+import open3d as o3d
 import pytest
 
 from app import resources
@@ -87,10 +88,13 @@ def test_the_emulator_source_sweeps_the_scene_through_the_real_drivers(config):
     assert emulated.source == {"kind": "emulator", "name": "table edge"}
     assert emulated.points.shape[1] == 3 and emulated.labels is None
     # the same room: no more points than the full pattern, most of its lines kept (the host
-    # may drop some lines under load), the same extent within 10 centimetres
+    # may drop some lines under load), and nine in ten points within 3 centimetres of the
+    # simulated scan's surfaces (range noise is about a centimetre)
     assert 0.5 * len(simulated.points) < len(emulated.points) <= 1.1 * len(simulated.points)
-    np.testing.assert_allclose(np.percentile(emulated.points, [5, 95], axis=0),
-                               np.percentile(simulated.points, [5, 95], axis=0), atol=0.1)
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(emulated.points))
+    near = np.asarray(cloud.compute_point_cloud_distance(
+        o3d.geometry.PointCloud(o3d.utility.Vector3dVector(simulated.points))))
+    assert np.percentile(near, 90) < 0.03
 
 
 def test_the_emulator_source_needs_a_scene(config):
