@@ -112,3 +112,17 @@ def test_the_installed_command_runs_from_an_empty_folder(installed, user_env):
     scenes = _run([guidedog, "scenes"], work, env).splitlines()
     assert any(line.startswith("office: cluttered office.") for line in scenes)
     assert list(work.iterdir()) == []                # nothing written into the working folder
+
+
+def test_the_installed_command_runs_a_bundled_trial_by_name_and_logs_under_home(installed,
+                                                                               user_env):
+    fresh, _ = installed
+    work, env = user_env
+    done = subprocess.run([str(fresh / "bin" / "guidedog"), "trial", "find_open_door",
+                           "--quiet"], cwd=work, env=env, capture_output=True, text=True,
+                          timeout=120)
+    # 0 passed, 1 a step failed (the analysis's business); never 2: script and scene found
+    assert done.returncode in (0, 1), done.stderr
+    logs = list((Path(env["HOME"]) / ".local/state/guidedog/logs").glob("find_open_door-*"))
+    assert len(logs) == 1 and done.stdout.count(str(logs[0])) == 1
+    assert list(work.iterdir()) == []

@@ -33,7 +33,8 @@ def register(subparsers: Any, common: argparse.ArgumentParser) -> None:
         "emulate", parents=[common], help="emulate the laser and the servo on pseudo-terminals",
         description="Start an emulated UTM-30LX and EX-106+ on two pseudo-terminals, print "
                     "their paths (laser, then servo, one per line) and serve until interrupted.")
-    p.add_argument("--scene", metavar="S", help="scene file the laser sees (default: a box room)")
+    p.add_argument("--scene", metavar="S",
+                   help="the scene the laser sees: a NAME or a file (default: a box room)")
     p.add_argument("--faults", metavar="LIST", default="",
                    help="comma-separated faults to inject mid-sweep: " + ", ".join(FAULTS))
     p.add_argument("--fault-after", metavar="SECONDS", type=float, default=2.0,
@@ -93,8 +94,9 @@ def _range_source(config: Config, scene: str | None, seed: int) -> Any:
     if not scene:
         return BoxRoom(config.scanner)
     from app.sim.simulator import Simulator
+    from app.sources import resolve_path
 
-    return Simulator.from_scene_file(scene, config)
+    return Simulator.from_scene_file(resolve_path(scene), config)
 
 
 def run_emulate(config: Config, args: argparse.Namespace) -> int:
