@@ -53,7 +53,8 @@ def common_flags() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     group = common.add_argument_group("common options")
     group.add_argument("--config", metavar="FILE", default=argparse.SUPPRESS,
-                       help="YAML file merged over config/default.yaml")
+                       help="YAML file merged over config/default.yaml and your settings "
+                            "(see guidedog config)")
     group.add_argument("--voice", metavar="NAME", default=argparse.SUPPRESS,
                        help="voice profile from voices/ (default, fast, slow ...)")
     group.add_argument("--speech", choices=["espeak", "speechd", "text", "record",
