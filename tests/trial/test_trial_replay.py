@@ -43,7 +43,7 @@ def test_a_changed_line_is_reported_with_its_line_and_step(walk_log, tmp_path, c
     out = capsys.readouterr().out.splitlines()
     assert out[0] == (f'Line {target + 1}, step 5: the log said "Turned right 90 degrees"; '
                       'the replay said "Turned left 90 degrees"')
-    assert len(out) == 2 and out[-1].endswith(": 1 difference in 13 lines said")
+    assert len(out) == 2 and out[-1].endswith(f": 1 difference in {len(said)} lines said")
 
 
 def test_a_cut_off_log_replays_up_to_its_last_line(walk_log, tmp_path, capsys):

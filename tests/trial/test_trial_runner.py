@@ -57,7 +57,9 @@ def test_the_walking_trial_passes_and_logs_every_event(tmp_path, capsys):
     assert start["participant"] == "P42" and start["config"]["speech"]["backend"] == "text"
     assert start["seed"] == 0 and start["trial"] == "walk to the door without a collision"
     done = next(e for e in evs if e["type"] == "task_done")
-    assert done["success"] is True and done["keys"] == 0 and done["walks"] == 3
+    walks = [e for e in evs if e["type"] == "walk"]   # the turn, then a half metre a step
+    assert done["success"] is True and done["keys"] == 0 and done["walks"] == len(walks)
+    assert walks[0]["turn"] == 90.0 and sum(e.get("distance", 0) for e in walks) == 2.0
     assert evs[-1]["reason"] == "script done"
     assert {"warning", "focus", "walk", "scan_start", "speech", "speech_end", "said"} <= \
         set(types)
