@@ -368,6 +368,10 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                                     (h > -tol) & (h <= cfg.z_max_m) & ~on_walls)
         fl = flight(ps, pz, a.floor.offset, p) if st is not None or len(lv) >= 2 else None
         if fl is not None and fl.steps >= 2:
+            # the first riser stands on floor cells: those just before the flight that hold
+            # returns of its height as well belong to it
+            riser = grow(region, 2) & ~region & (n_up.reshape(spec.shape) >= 3) & ~claimed
+            cells = np.concatenate([cells, np.argwhere(riser)])
             found.append(FloorHazard("stairs_up", cells, fl.top,
                                      {"steps": fl.steps, "rise": round(fl.rise, 3)}))
             claimed |= region
