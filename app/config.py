@@ -369,16 +369,19 @@ def _user_layer(default: Mapping[str, Any],
     YAML, not a mapping, an unknown key, a bad value) is named in one warning line and
     ignored, so a bad saved setting never stops the program."""
     path = resources.user_config_file()
-    if not path.is_file():
-        return []
     name = str(path)
     try:
+        if not path.is_file():
+            return []
         data = _read_yaml(path)
         layers = [(str(DEFAULT_CONFIG), default), (name, data)]
         _build(Config, _merge(dict(default), data), "", lambda key: _origin_of(key, layers))
     except ConfigError as exc:
         message = str(exc) if str(exc).startswith(name) else f"{name}: {exc}"
         warn(f"{message}; your settings file is ignored")
+        return []
+    except OSError as exc:          # its folder cannot be read
+        warn(f"{name}: cannot be read ({exc.strerror}); your settings file is ignored")
         return []
     return [(name, data)]
 

@@ -74,6 +74,15 @@ def folders(kind: Kind) -> tuple[Path, Path]:
     return bundled(kind), user_data(kind)
 
 
+def is_file(path: Path) -> bool:
+    """Whether ``path`` is a regular file; a folder that cannot be read (no permission) is
+    no file, never an error."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
 def is_name(text: str) -> bool:
     """Whether ``text`` is a bare NAME (``office``): no folder, no suffix, not hidden."""
     return bool(text) and "/" not in text and os.sep not in text and not text.startswith(".") \
@@ -99,7 +108,7 @@ def find(kind: Kind, text: str) -> Path | None:
             candidates += [folder / parts[0] for folder in folders(kind)]
         elif not given.is_absolute() and len(parts) > 1 and parts[0] == kind:
             candidates += [folder.joinpath(*parts[1:]) for folder in folders(kind)]
-    return next((c for c in candidates if c.is_file()), None)
+    return next((c for c in candidates if is_file(c)), None)
 
 
 def names(kind: Kind) -> dict[str, Path]:
@@ -107,9 +116,11 @@ def names(kind: Kind) -> dict[str, Path]:
     (a user's file of the same name as a bundled one is not listed: the bundled one wins)."""
     found: dict[str, Path] = {}
     for folder in folders(kind):
-        if not folder.is_dir():
-            continue
-        for path in sorted(folder.iterdir()):
-            if path.suffix in SUFFIXES and path.is_file() and not path.name.startswith("."):
+        try:
+            paths = sorted(folder.iterdir()) if folder.is_dir() else []
+        except OSError:             # a folder of the user's that cannot be read: none there
+            paths = []
+        for path in paths:
+            if path.suffix in SUFFIXES and is_file(path) and not path.name.startswith("."):
                 found.setdefault(path.stem, path)
     return dict(sorted(found.items()))

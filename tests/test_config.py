@@ -152,3 +152,22 @@ def test_guidedog_config_says_where_each_value_came_from(tmp_path, user_home, ca
     data = json.loads(capsys.readouterr().out)
     assert data["settings"]["speech.rate_wpm"] == {"value": 200, "from": str(user_home)}
     assert data["settings"]["quiet"] == {"value": False, "from": str(DEFAULT_CONFIG)}
+
+
+def test_a_settings_folder_that_cannot_be_read_is_named_once_and_ignored(user_home, caplog,
+                                                                           monkeypatch):
+    real_is_file = type(user_home).is_file
+
+    def is_file(self):
+        if self == user_home:
+            raise PermissionError(13, "Permission denied")
+        return real_is_file(self)
+
+    monkeypatch.setattr(type(user_home), "is_file", is_file)
+    with caplog.at_level(logging.WARNING, logger="guidedog"):
+        c = load_config()
+    assert c == load_config(user=False)
+    lines = [r.getMessage() for r in caplog.records]
+    assert lines[0] == f"{user_home}: cannot be read (Permission denied); your settings file " \
+                       "is ignored"
+    assert resources.find("scenes", "office") == resources.bundled("scenes") / "office.yaml"
