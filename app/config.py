@@ -61,6 +61,7 @@ class ScannerConfig:
     step_time_us: float = _rng(0, 1000, open_lo=True)
     sweep_deg: float = _rng(0, 250.92, open_lo=True)
     sweep_time_s: float = _rng(0, 600, open_lo=True)
+    lead_in_deg: float = _rng(0, 90)
     servo_deg_per_unit: float = _rng(0, 1, open_lo=True)
     servo_start_position: int = _rng(0, 4095)
     phi_sign: int = _rng(-1, 1)

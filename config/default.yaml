@@ -35,6 +35,11 @@ scanner:
   sweep_deg: 180.0
   # Seconds one sweep takes (7.5 s: 300 lines, about 324,000 rays).
   sweep_time_s: 7.5
+  # Degrees the sweep starts before forward (+x stays forward): the servo starts this far
+  # back, so the sector ahead is covered within the sweep's first 2 x lead_in_deg degrees
+  # and an urgent hazard there is warned before the sweep ends (0: the sweep starts at
+  # forward, and the sector ahead is complete only at its end).
+  lead_in_deg: 0.0
   # Degrees per servo position unit (EX-106+: 250.92 degrees over 4096 units).
   servo_deg_per_unit: 0.0612598
   # Servo position (0..4095) at the start of the sweep, where phi is 0 (sensor +x).

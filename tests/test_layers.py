@@ -27,7 +27,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("app.scan", "app.cloud_io"),
     ("app.analysis",),                            # the engine
     ("app.understanding", "app.phrasing", "app.sim", "app.hardware", "app.evaluate"),
-    ("app.routes", "app.describe", "app.speech", "app.sources",
+    ("app.routes", "app.describe", "app.speech", "app.sources", "app.streaming",
      "app.maps"),                                 # pictures of a scene model (matplotlib)
     ("app.haptics",),
     ("app.console",),

@@ -113,3 +113,30 @@ def project(user_points: np.ndarray, cfg: AnalysisConfig) -> FloorGrid:
     cells[obstacle >= cfg.min_obstacle_points] = OBSTACLE
     return FloorGrid(spec, cells, floor, obstacle, below, low)
 
+
+
+def add_points(grid: FloorGrid, user_points: np.ndarray, cfg: AnalysisConfig) -> int:
+    """Count more user-frame points into a map, in place, with work in proportion to them.
+
+    The layers gain the points' counts (the same height bands as :func:`project`) and the
+    cells they touch are derived again; a hazard cell ``!`` stays one. The map a scan's points
+    make when added block by block equals :func:`project` of them all.
+
+    Returns:
+        How many of the points fell inside the grid.
+    """
+    flat, inside = grid.spec.cells(user_points[:, :2])
+    flat, h = flat[inside], user_points[inside, 2]
+    tol = cfg.floor_tolerance_m
+    for layer, mask in ((grid.floor, np.abs(h) <= tol),
+                        (grid.obstacle, (h > cfg.obstacle_min_height_m) & (h <= cfg.z_max_m)),
+                        (grid.below, h < -tol),
+                        (grid.low, (h > tol) & (h <= cfg.obstacle_min_height_m))):
+        np.add.at(layer.reshape(-1), flat[mask], 1)
+    touched = np.unique(flat)
+    cells = grid.cells.reshape(-1)
+    keep = cells[touched] == HAZARD
+    fresh = np.where(grid.obstacle.reshape(-1)[touched] >= cfg.min_obstacle_points, OBSTACLE,
+                     np.where(grid.floor.reshape(-1)[touched] > 0, WALKABLE, UNKNOWN))
+    cells[touched] = np.where(keep, HAZARD, fresh).astype(np.uint8)
+    return int(len(flat))

@@ -210,7 +210,12 @@ class HardwareScanner:
         self.home_speed = home_speed
         self.poll_interval_s = poll_interval_s
         self.tolerance = tolerance
-        self.start_pos = geom.servo_start_position
+        # servo_start_position is forward (phi 0); the sweep starts lead_in_deg before it
+        self.start_pos = geom.servo_start_position \
+            - int(round(geom.lead_in_deg / geom.servo_deg_per_unit))
+        if self.start_pos < 0:
+            raise InputError(f"a lead-in of {geom.lead_in_deg:g} degrees before position "
+                             f"{geom.servo_start_position} starts at {self.start_pos}, below 0")
         self.end_pos = self.start_pos + int(round(geom.sweep_deg / geom.servo_deg_per_unit))
         if self.end_pos > 4095:
             raise InputError(f"a sweep of {geom.sweep_deg:g} degrees from position "

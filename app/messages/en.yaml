@@ -340,3 +340,8 @@ browsing:
     previous_level_5: previous wall, by level
     previous_level_6: previous object, by level
     history_forward: next line of the history
+
+# A scan as a stream: an early warning revised by the full scan at the end, said once.
+stream:
+  gone: "Correction: {item}: not there after all"
+  not_urgent: "Correction: {item}: not urgent"

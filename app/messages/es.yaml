@@ -380,3 +380,8 @@ browsing:
     previous_level_5: pared anterior, por nivel
     previous_level_6: objeto anterior, por nivel
     history_forward: siguiente línea del historial
+
+# Un escaneo como flujo: un aviso temprano corregido por el escaneo completo, dicho una vez.
+stream:
+  gone: "Corrección: {item}: al final no está"
+  not_urgent: "Corrección: {item}: no es urgente"

@@ -375,3 +375,8 @@ browsing:
     previous_level_5: forrige vegg, etter nivå
     previous_level_6: forrige gjenstand, etter nivå
     history_forward: neste linje i historikken
+
+# En skanning som strøm: et tidlig varsel rettet av hele skanningen til slutt, sagt én gang.
+stream:
+  gone: "Retting: {item}: er ikke der likevel"
+  not_urgent: "Retting: {item}: ikke akutt"

@@ -25,8 +25,10 @@ class ScanLines:
     Attributes:
         stamp_ms: ``(L,)`` time of step 0 of each line, milliseconds.
         ranges_m: ``(L, B)`` range of each beam, metres; 0 or NaN is no return.
-        phi_deg: ``(L, B)`` servo angle at each beam's own time, degrees from the sweep's
-            start position, before calibration (sign and zero are applied by :func:`assemble`).
+        phi_deg: ``(L, B)`` servo angle at each beam's own time, degrees from the forward
+            position (``servo_start_position``; a sweep with a lead-in starts at
+            ``-lead_in_deg``), before calibration (sign and zero are applied by
+            :func:`assemble`).
         labels: ``(L, B)`` what each beam hit (simulator ground truth), or None.
     """
 
@@ -104,6 +106,13 @@ def _rotation_xy(tilt_deg: tuple[float, float]) -> np.ndarray:
     return ry @ rx
 
 
+def azimuth_deg(phi_deg: np.ndarray, geom: ScannerConfig) -> np.ndarray:
+    """The sensor-frame azimuth of the scan plane for raw servo angles (sign and zero applied),
+    degrees from +x (forward); the axis tilt aside. A beam with beta < 0 lies at azimuth + 180.
+    """
+    return geom.phi_sign * np.asarray(phi_deg, dtype=np.float64) + geom.servo_zero_deg
+
+
 def beam_rays(phi_deg: np.ndarray, geom: ScannerConfig) -> tuple[np.ndarray, np.ndarray]:
     """Origin and unit direction of every beam in the sensor frame.
 
@@ -117,8 +126,7 @@ def beam_rays(phi_deg: np.ndarray, geom: ScannerConfig) -> tuple[np.ndarray, np.
     Returns:
         ``(origins, directions)``, each ``(L, B, 3)`` float64.
     """
-    phi = np.deg2rad(geom.phi_sign * np.asarray(phi_deg, dtype=np.float64)
-                     + geom.servo_zero_deg)
+    phi = np.deg2rad(azimuth_deg(phi_deg, geom))
     theta = np.deg2rad(90.0 - beam_angles_deg(geom))[None, :]
     cos_t = np.cos(theta)
     cos_p, sin_p = np.cos(phi), np.sin(phi)

@@ -188,9 +188,11 @@ class Simulator:
         return t, position
 
     def true_phi(self, t_ms: np.ndarray) -> np.ndarray:
-        """The servo's true angle at time ``t_ms`` (constant speed over the sweep)."""
+        """The servo's true angle at time ``t_ms`` (constant speed over the sweep), degrees from
+        forward: the sweep starts ``lead_in_deg`` before it."""
         g = self.geom
-        return np.clip(np.asarray(t_ms) / (g.sweep_time_s * 1000.0), 0.0, 1.0) * g.sweep_deg
+        return np.clip(np.asarray(t_ms) / (g.sweep_time_s * 1000.0), 0.0, 1.0) * g.sweep_deg \
+            - g.lead_in_deg
 
     def lines(self, seed: int = 0, block: int = 20, noise: bool = True) -> Iterator[ScanLines]:
         """The sweep as a stream of blocks of lines, in sweep order.
