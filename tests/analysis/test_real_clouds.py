@@ -28,6 +28,8 @@ def test_room_scan_floor_level_and_room_height(config):
     assert model["ceiling"] is not None and 2.2 < model["ceiling"]["height"] < 4.0
     assert len(model["walls"]) >= 2
     assert model["timings_ms"]["total"] > 0
+    assert model["setting"] == "indoors"
+    assert not [h for h in model["hazards"] if h["severity"] == "urgent"]   # a room, no drop
 
 
 @pytest.mark.parametrize("name", ["capture0001", "office1"])
@@ -42,6 +44,8 @@ def test_depth_camera_frames_with_gravity(config, name):
     n = np.array(model["floor"]["normal_sensor"])
     assert np.degrees(np.arccos(n @ [0, -1, 0])) < 15.0
     assert 0.3 < model["sensor_height"] < 2.5
+    assert model["setting"] != "outdoors"          # a narrow indoor view
+    assert not [h for h in model["hazards"] if h["severity"] == "urgent"]
 
 
 @pytest.mark.parametrize("name", ["fragment", "table_scene_mug_stereo_textured"])
