@@ -8,7 +8,7 @@ import pytest
 
 from app.config import ROOT, load_config
 from app.errors import ConfigError
-from app.speech.voices import find_voice, load_voice, load_voices, voices_dir
+from app.speech.voices import all_voices, find_voice, load_voice, load_voices, voices_dir
 
 GOOD = "voice: en\nrate: 175\npitch: 50\nvolume: 100\nword_gap: 0\nlanguage: en\n"
 
@@ -63,3 +63,25 @@ def test_find_voice_uses_the_configured_folder(tmp_path):
 def test_an_empty_folder_is_an_error(tmp_path):
     with pytest.raises(ConfigError, match="no voice profiles"):
         load_voices(tmp_path)
+
+
+def test_the_users_own_voices_are_found_by_name_after_the_bundled_ones(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
+    mine = tmp_path / "guidedog" / "voices"
+    mine.mkdir(parents=True)
+    (mine / "calm.yaml").write_text(GOOD.replace("rate: 175", "rate: 140"))
+    (mine / "fast.yaml").write_text(GOOD)                  # a bundled name wins
+    speech = load_config().speech
+    assert find_voice(speech, "calm").rate == 140
+    assert find_voice(speech, "fast") == load_voice(ROOT / "voices" / "fast.yaml")
+    assert list(all_voices(speech)) == ["calm", "default", "fast", "slow"]
+    with pytest.raises(ConfigError, match=r"expected one of calm, default, fast, slow"):
+        find_voice(speech, "loud")
+
+
+def test_the_saved_speech_rate_is_the_rate_of_the_configured_voice():
+    speech = load_config(overrides={"speech": {"rate_wpm": 210, "voice": "slow"}}).speech
+    assert find_voice(speech).rate == 210 and find_voice(speech).pitch == 45
+    assert find_voice(load_config().speech).rate == 175          # 0: the profile's own
+    with pytest.raises(ConfigError, match=r"speech.rate_wpm = 50: out of range"):
+        find_voice(load_config(overrides={"speech": {"rate_wpm": 50}}).speech)
