@@ -406,9 +406,15 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
         if not p.table_top_min_m <= h <= p.table_top_max_m:
             continue
         _, length, width, _ = _rectangle(pts[:, :2])
-        top = length >= 0.3 and float(np.mean(pts[:, 2] > h - 0.15)) >= 0.3
+        # a top: a wide surface with many returns near its height, or, seen edge on, a slab
+        # with most of them just under it (a chair's back, a board on end, spreads down)
+        near = float(np.mean(pts[:, 2] > h - 0.15))
+        slab = float(np.mean(pts[:, 2] > h - 0.06))
+        top = length >= 0.3 and ((width > p.leg_m and near >= 0.3) or slab >= 0.5)
         if top or width <= p.leg_m:
-            pieces[k] = (h, top, length <= p.leg_m)
+            # a post (a leg), or the top's edge with the legs under it; else a panel (a desk)
+            post = length <= p.leg_m or near >= 0.35
+            pieces[k] = (h, top, post)
     if len(pieces) < 2 or not any(top for _, top, _ in pieces.values()):
         return labels, set()
     parent = {k: k for k in pieces}

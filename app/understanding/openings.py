@@ -78,7 +78,14 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall
         # seen again lower down tops a shadow, not a door
-        door_col = (occ[:, 2:int(round(p.door_gap_top_m * 10))].sum(axis=1) <= 2) & ~filled
+        gap_rows = slice(2, int(round(p.door_gap_top_m * 10)))
+        door_col = (occ[:, gap_rows].sum(axis=1) <= 2) & ~filled
+        # a closed leaf stands a few centimetres behind the face: on a noisy face the relaxed
+        # tolerance may take it for wall, so columns mostly recessed are door columns too
+        behind = ((n > 0) & (mean_d < -p.in_plane_m) & (mean_d > -0.15)).reshape(nb, 30)
+        seen_bins = (n > 0).reshape(nb, 30)[:, gap_rows].sum(axis=1)
+        recessed = behind[:, gap_rows].sum(axis=1)
+        door_col |= (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
         low_wall = occ[:, 1:9].any(axis=1)          # some wall below a sill
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
