@@ -59,23 +59,19 @@ class Shape:
     mid_cover: float = 0.0
 
 
-def _axes(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The footprint's mean, and each return's position along its principal axis and across."""
+def _axes(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The footprint's mean, its principal axis, and each return's position along that axis
+    and across it."""
     c = xy.mean(axis=0)
     rel = xy - c
     _, vecs = np.linalg.eigh(rel.T @ rel)
     axis = vecs[:, 1]
-    return c, rel @ axis, rel @ np.array([-axis[1], axis[0]])
+    return c, axis, rel @ axis, rel @ np.array([-axis[1], axis[0]])
 
 
 def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
     """Centre, length, width and yaw (degrees) of a footprint, by its principal axes."""
-    c = xy.mean(axis=0)
-    rel = xy - c
-    _, vecs = np.linalg.eigh(rel.T @ rel)
-    axis = vecs[:, 1]
-    u = rel @ axis
-    v = rel @ np.array([-axis[1], axis[0]])
+    c, axis, u, v = _axes(xy)
     lo_u, hi_u = np.percentile(u, [1, 99])
     lo_v, hi_v = np.percentile(v, [1, 99])
     centre = c + axis * (lo_u + hi_u) / 2 + np.array([-axis[1], axis[0]]) * (lo_v + hi_v) / 2
@@ -90,7 +86,7 @@ def _tall_spans(pts: np.ndarray, length: float, width: float,
     tall = pts[:, 2] > tall_m
     if tall.sum() < 5 or tall.all():
         return 0.0, 0.0
-    _, u, v = _axes(pts[:, :2])
+    _, _, u, v = _axes(pts[:, :2])
     if float(np.ptp(u)) < float(np.ptp(v)):
         u, v = v, u
     su = float(np.subtract(*np.percentile(u[tall], [95, 5])))
@@ -125,7 +121,7 @@ def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape
 def _mid_cover(pts: np.ndarray, height: float) -> float:
     """How much of the footprint's length (or width, whichever more) the returns between its
     foot and its top cover, in 5-centimetre bins: a solid side covers it all, legs little."""
-    _, u, v = _axes(pts[:, :2])
+    _, _, u, v = _axes(pts[:, :2])
     mid = (pts[:, 2] > 0.15) & (pts[:, 2] < height - 0.1)
     if mid.sum() < 3:
         return 0.0
