@@ -42,6 +42,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--out", default="bench.json", metavar="FILE.json",
                    help="where to write the figures (default bench.json)")
     p.add_argument("--no-speech", action="store_true", help="skip the speech figures")
+    p.add_argument("--stream-scene", default="scenes/stairwell_down.yaml", metavar="SCENE",
+                   help="the scene whose sweep is streamed for the first-warning latency and "
+                        "the cost per block (default: a drop ahead, scenes/stairwell_down.yaml)")
+    p.add_argument("--lead-in", type=float, default=30.0, metavar="DEG",
+                   help="scanner.lead_in_deg of the streamed sweep (default 30: the sector "
+                        "ahead is covered within the first 60 degrees)")
+    p.add_argument("--stream-runs", type=int, default=3, metavar="K",
+                   help="streamed sweeps (default 3; 0 skips the stream figures)")
     p.set_defaults(func=run)
 
 
@@ -93,12 +101,60 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
             "peak_traced_mb": round(max(peaks) / 2**20, 1)}
 
 
+def bench_stream(config: Config, scene: str, lead_in_deg: float, runs: int) -> dict[str, Any]:
+    """Stream a scene's sweep block by block ``runs`` times: the first-warning latency and the
+    cost of each block of lines, processor time, medians."""
+    from app.sim.simulator import Simulator
+    from app.sources import resolve_path
+    from app.streaming import BLOCK_LINES, stream_scan, with_lead_in
+
+    config = with_lead_in(config, lead_in_deg)
+    sim = Simulator.from_scene_file(resolve_path(scene), config)
+    blocks = list(sim.lines(seed=config.analysis.seed, block=BLOCK_LINES))  # simulated once
+    source = {"kind": "scene", "name": scene}
+    out: dict[str, list[float]] = {}
+    last = None
+    for _ in range(runs):
+        last = r = stream_scan(lambda: iter(blocks), config, source)
+        e = r.early_block
+        figures = {"finish_ms": r.finish_ms,
+                   "block_median_ms": statistics.median(r.block_ms),
+                   "block_max_ms": max(r.block_ms)}
+        if e is not None:
+            figures["warning_after_sector_ms"] = r.block_ms[e]
+            figures["warning_after_start_ms"] = r.warning_sweep_ms or 0.0
+            before, after = r.block_ms[:e], r.block_ms[e + 1:]
+            if before:
+                figures["block_before_early_median_ms"] = statistics.median(before)
+            if after:
+                figures["block_after_early_median_ms"] = statistics.median(after)
+                figures["block_after_early_max_ms"] = max(after)
+        for k, v in figures.items():
+            out.setdefault(k, []).append(v)
+    assert last is not None
+    res = last.result
+    return {"scene": scene, "lead_in_deg": lead_in_deg, "runs": runs, "clock": "process_time",
+            "block_lines": BLOCK_LINES,
+            "block_sweep_ms": BLOCK_LINES * config.scanner.line_period_ms,
+            "blocks": len(last.block_ms), "lines": res.lines, "early_line": res.early_line,
+            "sweep_ms": res.lines * config.scanner.line_period_ms,
+            "early_points": res.early[0].points if res.early else None,
+            "early_warnings": [w.item.get("type", w.item.get("class")) for w in res.early],
+            "corrections": [c.change for c in res.corrections],
+            "median_ms": {k: round(statistics.median(v), 2) for k, v in out.items()},
+            "targets_ms": {"warning_after_sector": 300.0, "warning_after_start": 3500.0,
+                           "block": 30.0}}
+
+
 def run(config: Config, args: argparse.Namespace) -> int:
     from app.errors import InputError
 
     if not 1 <= args.runs <= 1000 or any(n < 1000 or n > 20_000_000 for n in args.points):
         raise InputError("bench: expected --runs from 1 to 1000 and --points from 1000 to "
                          "20000000")
+    if not 0 <= args.stream_runs <= 100 or not 0 <= args.lead_in <= 90:
+        raise InputError("bench: expected --stream-runs from 0 to 100 and --lead-in from 0 to "
+                         "90 degrees")
     from app.outputs import Outputs, input_files, write_text
 
     outputs = Outputs({"--out": args.out}, inputs=input_files(args, "scene"))
@@ -106,12 +162,18 @@ def run(config: Config, args: argparse.Namespace) -> int:
     from app.sources import resolve_path
 
     load_scene(resolve_path(args.scene))      # a bad scene fails before any figure
+    if args.stream_runs:
+        load_scene(resolve_path(args.stream_scene))
     results = []
     for n in args.points:
         runs = args.runs if n <= 2_000_000 else min(args.runs, 3)
         print(f"Benchmarking about {n:,} points, {runs} run{'s' if runs != 1 else ''}",
               file=sys.stderr)
         results.append(bench_size(config, args.scene, n, runs))
+    stream = None
+    if args.stream_runs:
+        print(f"Streaming {args.stream_scene}, {args.stream_runs} sweeps", file=sys.stderr)
+        stream = bench_stream(config, args.stream_scene, args.lead_in, args.stream_runs)
     speech = None
     if not args.no_speech:
         try:
@@ -127,7 +189,7 @@ def run(config: Config, args: argparse.Namespace) -> int:
               "open3d_threads": o3d.utility.get_max_threads(),
               "process_peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
                                            / 1024, 1),
-              "analysis": results, "speech": speech}
+              "analysis": results, "stream": stream, "speech": speech}
     for r in results:
         m = r["median_ms"]
         steps = ", ".join(f"{k.replace('_', ' ')} {v:.1f}" for k, v in m.items()
@@ -137,6 +199,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
               f"pipeline alone {r['engine_median_ms']:.1f} milliseconds; median milliseconds "
               f"per step: {steps}; {r['points_per_second']:,} points a second; peak traced "
               f"memory {r['peak_traced_mb']} megabytes")
+    if stream is not None:
+        _print_stream(stream, speech)
     if speech and speech.get("available"):
         print(f"Speech, written to a pipe (no sound card here): request to first audio "
               f"{speech['first_audio_ms']:.1f} milliseconds (target under "
@@ -150,6 +214,34 @@ def run(config: Config, args: argparse.Namespace) -> int:
         write_text("--out", temp["--out"], json.dumps(report, indent=2))
     print(f"Figures written to {args.out}")
     return 0
+
+
+def _print_stream(stream: dict[str, Any], speech: dict[str, Any] | None) -> None:
+    m = stream["median_ms"]
+    print(f"Streamed sweep of {stream['scene']} with a lead-in of {stream['lead_in_deg']:g} "
+          f"degrees, blocks of {stream['block_lines']} lines ({stream['block_sweep_ms']:g} "
+          f"milliseconds of sweep), processor time, medians of {stream['runs']} sweep"
+          f"{'s' if stream['runs'] != 1 else ''}:")
+    if stream["early_line"] is None or stream["early_line"] >= stream["lines"]:
+        print("  the sector ahead was covered only at the end of the sweep: no early warning")
+    if "warning_after_sector_ms" in m:
+        audio = ""
+        if speech and speech.get("available"):
+            to_audio = m["warning_after_sector_ms"] + speech["first_audio_ms"]
+            audio = f", to its first audio {to_audio:.1f} milliseconds"
+        print(f"  sector ahead covered at line {stream['early_line']} of {stream['lines']}; "
+              f"early warnings {', '.join(stream['early_warnings']) or 'none'}; from the "
+              f"sector's last line to the warning {m['warning_after_sector_ms']:.1f} "
+              f"milliseconds (target 300){audio}; from the sweep's start "
+              f"{m['warning_after_start_ms']:.0f} milliseconds of sweep time (target 3500)")
+    after = m.get("block_after_early_median_ms")
+    print(f"  a block of lines: median {m['block_median_ms']:.1f}, largest "
+          f"{m['block_max_ms']:.1f} milliseconds (the one that runs the early analysis); "
+          + (f"after the early analysis median {after:.1f}, largest "
+             f"{m['block_after_early_max_ms']:.1f} milliseconds (target 30); "
+             if after is not None else "")
+          + f"the full analysis at the end {m['finish_ms']:.1f} milliseconds; corrections "
+          f"{', '.join(stream['corrections']) or 'none'}")
 
 
 def _cpus() -> int:
