@@ -73,18 +73,20 @@ class _CellIndex:
         dims = k.max(axis=0) + 1
         self.key = (k[:, 0] * dims[1] + k[:, 1]) * dims[2] + k[:, 2]
         self.order = np.argsort(self.key, kind="stable")
+        self.sorted_key = self.key[self.order]
 
     def groups(self, alive: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For the alive points: their indices in cell order, each one's cell start and size."""
-        idx = self.order[alive[self.order]]
-        keys = self.key[idx]
+        """For the alive points: their indices in cell order, and where each cell starts in
+        them and how many it holds (``starts``, ``sizes``, one a cell)."""
+        keep = alive[self.order]
+        idx = self.order[keep]
+        keys = self.sorted_key[keep]
         first = np.empty(len(idx), dtype=bool)
         first[:1] = True
         np.not_equal(keys[1:], keys[:-1], out=first[1:])
         starts = np.flatnonzero(first)
         sizes = np.diff(np.append(starts, len(idx)))
-        group = np.cumsum(first) - 1
-        return idx, starts[group], sizes[group]
+        return idx, starts, sizes
 
 
 class _Scores:
@@ -117,12 +119,14 @@ class _Scores:
 def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
                 rng: np.random.Generator, cfg: AnalysisConfig,
                 work: _Scores) -> tuple[np.ndarray, float] | None:
-    idx, start, size = cells.groups(alive)
+    idx, starts, sizes = cells.groups(alive)
     m = len(idx)
     h = cfg.ransac_iterations
     seeds = rng.integers(0, m, h)
-    j1 = start[seeds] + (rng.random(h) * size[seeds]).astype(np.int64)
-    j2 = start[seeds] + (rng.random(h) * size[seeds]).astype(np.int64)
+    cell = np.searchsorted(starts, seeds, side="right") - 1    # the cell of each seed
+    start, size = starts[cell], sizes[cell]
+    j1 = start + (rng.random(h) * size).astype(np.int64)
+    j2 = start + (rng.random(h) * size).astype(np.int64)
     a, b, c = points[idx[seeds]], points[idx[j1]], points[idx[j2]]
     normals = np.cross(b - a, c - a)
     norm = np.linalg.norm(normals, axis=1)
