@@ -256,6 +256,8 @@ analysis:
       nightstand_sides: 0.2
       # ... covering at least this share of its length (a side table's legs cover little).
       nightstand_cover: 0.7
+      # Shelves side by side are split at a panel at least this far (metres) from either end.
+      shelf_min_m: 0.4
 
 speech:
   # espeak (the espeak-ng program), speechd (speech-dispatcher), text (print only),

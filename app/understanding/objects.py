@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -299,10 +300,12 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
             if _door_leaf(shape, members, a):
                 continue
             planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
-            item, hz = _object_item(members, shape, p, planar)
-            if item is not None:
-                items.append(item)
-                hazards += hz
+            for part in _side_by_side(members, shape, p):
+                part_shape = shape if part is members else shape_of(part, tall_m=p.tall_part_m)
+                item, hz = _object_item(part, part_shape, p, planar)
+                if item is not None:
+                    items.append(item)
+                    hazards += hz
     items.sort(key=lambda it: it["distance"])
     for k, it in enumerate(items, 1):
         it["id"] = f"object-{k}"
@@ -371,6 +374,48 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
     roots = np.array([root(k) for k in range(count)])
     _, dense = np.unique(roots, return_inverse=True)
     return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
+
+
+def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndarray]:
+    """Shelves standing side by side, one object on the floor plan, split at the panels
+    between them: seen from the front, a shelf's boards give returns at a few heights, its
+    side panels at every height. A panel well inside the row (``shelf_min_m`` from either
+    end) where the rest shows boards is where one shelf ends and the next begins.
+
+    Returns:
+        The returns of each shelf (``[members]`` when it is one thing, or no shelf).
+    """
+    if s.height < 1.0 or s.length < 2 * p.shelf_min_m:
+        return [members]
+    c, axis, u, v = _axes(members[:, :2])
+    if float(np.ptp(u)) < float(np.ptp(v)):
+        axis = np.array([-axis[1], axis[0]])
+        u, v = v, -u
+    side = -float(c @ np.array([-axis[1], axis[0]]))          # the scanner's side, across
+    edge = float(np.percentile(v, 98 if side > 0 else 2))
+    front = np.abs(v - edge) < 0.35 * float(np.ptp(v))            # the front third
+    z = members[:, 2]
+    body = front & (z > 0.1) & (z < s.height - 0.1)
+    lo = float(u.min())
+    n = int((float(u.max()) - lo) / CELL_M) + 1
+    col = np.clip(((u - lo) / CELL_M).astype(int), 0, n - 1)
+    rows = max(1, int((s.height - 0.2) / 0.1))
+    key = np.unique(col[body] * 100 + (z[body] / 0.1).astype(int))
+    fill = np.bincount(key // 100, minlength=n) / rows
+    if float(np.median(fill)) > 0.5:
+        return [members]                  # solid all along: a cupboard's front, one thing
+    inner = np.zeros(n, dtype=bool)
+    lo_c, hi_c = int(p.shelf_min_m / CELL_M), n - int(p.shelf_min_m / CELL_M)
+    inner[max(lo_c, 0):max(hi_c, 0)] = True
+    panel = inner & (fill >= 0.7)
+    if not panel.any():
+        return [members]
+    d = np.diff(np.r_[0, panel.astype(np.int8), 0])
+    cuts = [lo + (a + b) / 2 * CELL_M for a, b in zip(np.flatnonzero(d == 1),
+                                                      np.flatnonzero(d == -1), strict=True)]
+    edges = [-np.inf, *cuts, np.inf]
+    parts = [members[(u >= a) & (u < b)] for a, b in pairwise(edges)]
+    return parts if all(len(q) >= MIN_POINTS for q in parts) else [members]
 
 
 def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,

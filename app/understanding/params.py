@@ -90,6 +90,7 @@ class ObjectParams:
     wardrobe_length_m: float = _rng(0.3, 5)        # ... or this long is a wardrobe
     nightstand_sides: float = _rng(0, 1)           # share of a night stand's returns on sides
     nightstand_cover: float = _rng(0, 1)           # ... and how much of its length they cover
+    shelf_min_m: float = _rng(0.1, 5)              # shelves side by side are this long each
 
 
 @dataclass(frozen=True)

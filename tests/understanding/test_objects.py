@@ -129,3 +129,16 @@ def test_nothing_at_the_users_feet_is_an_obstacle():
     m = model_of(objects=[{"class": "box", "position": [1.25, 3.0], "size": [0.2, 0.2, 0.3]}])
     assert m["objects"] == []
     assert not [h for h in m["hazards"] if h["type"] == "low_obstacle"]
+
+
+def test_shelves_side_by_side_are_two_a_long_shelf_is_one():
+    pair = [{"class": "shelf", "position": [6.6, 2.5], "size": [0.8, 0.35, 1.8], "yaw": 90},
+            {"class": "shelf", "position": [6.6, 3.3], "size": [0.8, 0.35, 1.8], "yaw": 90}]
+    shelves = [o for o in model_of(objects=pair)["objects"] if o["class"] == "shelf"]
+    assert len(shelves) == 2
+    assert sorted(round(o["center"][1], 1) for o in shelves) == [-0.5, 0.3]
+    one = [{"class": "shelf", "position": [6.6, 2.9], "size": [1.6, 0.35, 1.8], "yaw": 90}]
+    assert len(model_of(objects=one)["objects"]) == 1
+    cupboard = [{"class": "cupboard", "position": [6.6, 2.9], "size": [1.6, 0.5, 1.9],
+                 "yaw": 90}]
+    assert len(model_of(objects=cupboard)["objects"]) == 1
