@@ -13,7 +13,7 @@ sensor's foot are its stand and the user's feet, not objects.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import pairwise
 from typing import Any
 
@@ -23,7 +23,7 @@ from app.analysis.geometry2d import nearest_in_polygon, placed
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.params import ObjectParams, detector_params
-from app.understanding.regions import components, grow
+from app.understanding.regions import components, grow, zbuffer
 from app.vocabulary import ObjectClass
 
 CELL_M = 0.05
@@ -200,7 +200,9 @@ def classify(s: Shape, planar: bool = False,
     if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
         return "lamp", 0.7            # a shade over a stem too thin to be seen
     if s.bottom >= p.hanging_m:
-        return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a shelf
+        if W >= 0.2 and L >= 0.4 and H - s.bottom <= 0.8:
+            return "shelf", 0.45      # a deep board hung on a wall
+        return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a lamp
     if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
             and s.head_ratio < 0.75:
         return "person", 0.7
@@ -299,6 +301,8 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
             shape = shape_of(members, legs=k in tables, tall_m=p.tall_part_m)
             if _door_leaf(shape, members, a):
                 continue
+            if shape.bottom >= p.hanging_m and _hidden_below(members, shape, a):
+                shape = replace(shape, bottom=0.0)   # its foot is hidden, not known to hang
             planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
             for part in _side_by_side(members, shape, p):
                 part_shape = shape if part is members else shape_of(part, tall_m=p.tall_part_m)
@@ -374,6 +378,18 @@ def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
     roots = np.array([root(k) for k in range(count)])
     _, dense = np.unique(roots, return_inverse=True)
     return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
+
+
+def _hidden_below(members: np.ndarray, s: Shape, a: Analysis) -> bool:
+    """Whether the space under an object seen only high up is hidden from the scanner (by
+    something in front), so that it may stand on the floor: it hangs only when the beams saw
+    under it."""
+    c = np.array(s.centre)
+    toward = -c / max(float(np.hypot(*c)), 1e-6)        # its near side, toward the scanner
+    xy = c + toward * s.width / 2
+    zs = np.linspace(0.3, max(s.bottom - 0.15, 0.35), 4)
+    targets = np.column_stack([np.tile(xy, (len(zs), 1)), zs])
+    return float(np.mean(zbuffer(a).blocked(targets, margin=0.12))) >= 0.5
 
 
 def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndarray]:

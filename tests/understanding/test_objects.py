@@ -56,6 +56,8 @@ def test_a_thing_seen_only_from_above_is_an_object(p):
 def test_what_hangs_has_no_guessed_class_and_is_an_overhang(p):
     sign = replace(BASE, length=0.8, width=0.05, height=1.9, bottom=1.5)
     assert ob.classify(sign, p=p)[0] == "unknown"
+    wall_shelf = replace(sign, width=0.3, height=1.95, bottom=1.6)
+    assert ob.classify(wall_shelf, p=p)[0] == "shelf"
     corners = np.array([[2.0, -0.4], [2.8, -0.4], [2.8, 0.4], [2.0, 0.4]])
     members = np.column_stack([np.repeat(corners, 5, axis=0), np.full(20, 1.6)])
     _, hazards = ob._object_item(members, sign, p)
@@ -142,3 +144,10 @@ def test_shelves_side_by_side_are_two_a_long_shelf_is_one():
     cupboard = [{"class": "cupboard", "position": [6.6, 2.9], "size": [1.6, 0.5, 1.9],
                  "yaw": 90}]
     assert len(model_of(objects=cupboard)["objects"]) == 1
+
+
+def test_a_cupboard_half_hidden_behind_a_sofa_does_not_hang():
+    sofa = {"class": "sofa", "position": [3.0, 3.0], "size": [2.0, 0.9, 1.2], "yaw": 90}
+    cupboard = {"class": "cupboard", "position": [4.2, 3.0], "size": [1.0, 0.5, 1.9], "yaw": 90}
+    m = model_of(objects=[sofa, cupboard])
+    assert not [h for h in m["hazards"] if h["type"] == "overhang"], m["hazards"]
