@@ -158,11 +158,15 @@ class EspeakPlayback:
     """One espeak-ng process; cancelling kills it.
 
     espeak-ng exits 0 even when it cannot open the sound device, printing ``error: ...``;
-    then nothing was heard: :meth:`wait` returns False and :attr:`spoken_s` is 0.
+    then nothing was heard: :meth:`wait` returns False and :attr:`spoken_s` is 0. Once that
+    has happened, the backend knows the device is missing (``backend.no_sound``), so a later
+    utterance cut off before espeak-ng could say so is not counted as heard either.
     """
 
-    def __init__(self, proc: subprocess.Popen[bytes]) -> None:
+    def __init__(self, proc: subprocess.Popen[bytes],
+                 backend: EspeakBackend | None = None) -> None:
         self.proc = proc
+        self._backend = backend
         self._cancelled = False
         self._started = time.monotonic()
         self.spoken_s = 0.0
@@ -177,6 +181,11 @@ class EspeakPlayback:
                 lines = self.proc.stderr.read().decode("utf-8", "replace").splitlines()
                 self.error = next((ln for ln in lines if ln.startswith("error")), "")
                 self.proc.stderr.close()
+        if self._backend is not None:
+            if self.error:
+                self._backend.no_sound = self.error
+            elif self._backend.no_sound and self._cancelled:
+                self.error = self._backend.no_sound
         if self.error:
             return False
         self.spoken_s = took
@@ -210,6 +219,8 @@ class EspeakBackend:
         """
         self.program = program
         self.sink = sink
+        self.no_sound = ""
+        """espeak-ng's error once it could not open the sound device ("" until then)."""
 
     def command(self, voice: VoiceProfile) -> list[str]:
         """The command line: text comes on stdin, so it is never taken for an option."""
@@ -232,7 +243,7 @@ class EspeakBackend:
             proc.stdin.close()
         except BrokenPipeError:
             pass
-        return EspeakPlayback(proc)
+        return EspeakPlayback(proc, self)
 
     def close(self) -> None:
         """Nothing held between utterances."""

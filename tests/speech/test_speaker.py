@@ -275,3 +275,15 @@ def test_espeak_that_cannot_open_the_sound_device_was_not_heard(tmp_path, caplog
     talks = _program(tmp_path, "talks", 'echo "ALSA lib pcm.c: warning" >&2; sleep 0.3')
     (end,) = _ends(EspeakBackend(talks), "Step down")
     assert end.completed is True and end.spoken_s >= 0.3
+
+
+def test_once_espeak_has_no_sound_device_a_cut_off_utterance_was_not_heard(tmp_path):
+    slow_mute = _program(tmp_path, "slow_mute",
+                         'sleep 0.3; echo "error: No such file or directory" >&2')
+    backend = EspeakBackend(slow_mute)
+    first = backend.start(Utterance("Step down", "info", VOICE))
+    assert first.wait() is False and first.spoken_s == 0.0
+    assert backend.no_sound.startswith("error")
+    second = backend.start(Utterance("Wall", "browse", VOICE))
+    second.cancel()                    # killed before espeak-ng could print its error
+    assert second.wait() is False and second.spoken_s == 0.0
