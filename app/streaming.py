@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.analysis.stream import ScanStream, StreamResult
+from app.analysis.stream import SECTOR_HALF_DEG, ScanStream, StreamResult
 from app.config import Config
 from app.phrasing.phrases import Phraser
 from app.scan.lines import ScanLines
@@ -66,7 +66,8 @@ def with_lead_in(config: Config, lead_in_deg: float) -> Config:
 
 
 def stream_scan(blocks: Callable[[], Any], config: Config, source: dict[str, Any], *,
-                clock: Callable[[], float] = time.process_time) -> StreamRun:
+                clock: Callable[[], float] = time.process_time,
+                sector_half_deg: float = SECTOR_HALF_DEG) -> StreamRun:
     """Stream one sweep's blocks of lines through the engine with scene understanding.
 
     Args:
@@ -76,11 +77,13 @@ def stream_scan(blocks: Callable[[], Any], config: Config, source: dict[str, Any
         config: the configuration (scanner geometry and analysis settings).
         source: the model's ``source`` entry.
         clock: the clock the costs are read from, seconds.
+        sector_half_deg: half the sector ahead whose coverage triggers the early warnings.
 
     Returns:
         The :class:`StreamRun`.
     """
-    stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS, source=source)
+    stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS, source=source,
+                        sector_half_deg=sector_half_deg)
     block_ms: list[float] = []
     ends: list[float] = []
     early = None

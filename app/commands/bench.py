@@ -76,10 +76,12 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
     per_step: dict[str, list[float]] = {}
     engine: list[float] = []
     peaks = []
+    process: list[float] = []
     for _ in range(runs):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         model = understand(cloud, config.analysis, source=source).model
         wall_ms = (time.perf_counter() - t0) * 1000.0
+        process.append((time.process_time() - c0) * 1000.0)
         for k, v in model["timings_ms"].items():
             if not k.startswith("plane_"):
                 per_step.setdefault(k, []).append(v)
@@ -97,6 +99,9 @@ def bench_size(config: Config, scene: str, points: int, runs: int) -> dict[str, 
     return {"points": int(len(cloud)), "downsampled": model["stats"]["downsampled_points"],
             "planes": model["stats"]["planes"], "runs": runs, "median_ms": medians,
             "engine_median_ms": round(statistics.median(engine), 2),
+            # processor time of the whole analysis (all threads): steadier than the wall
+            # clock on a machine others load
+            "process_median_ms": round(statistics.median(process), 2),
             "points_per_second": round(len(cloud) / (total / 1000.0)),
             "peak_traced_mb": round(max(peaks) / 2**20, 1)}
 
@@ -195,7 +200,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
         steps = ", ".join(f"{k.replace('_', ' ')} {v:.1f}" for k, v in m.items()
                           if k not in ("total", "wall_clock"))
         print(f"{r['points']:,} points ({r['downsampled']:,} after downsampling, "
-              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds, the paper's "
+              f"{r['planes']} planes): median total {m['total']:.1f} milliseconds "
+              f"({r['process_median_ms']:.1f} of processor time), the paper's "
               f"pipeline alone {r['engine_median_ms']:.1f} milliseconds; median milliseconds "
               f"per step: {steps}; {r['points_per_second']:,} points a second; peak traced "
               f"memory {r['peak_traced_mb']} megabytes")
