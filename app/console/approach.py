@@ -304,7 +304,9 @@ def _area(poly: np.ndarray) -> float:
     return 0.5 * abs(float(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1))))
 
 
-def _box_corners(item: Mapping[str, Any]) -> np.ndarray | None:
+def box_corners(item: Mapping[str, Any]) -> np.ndarray | None:
+    """An object's footprint (``center``, ``size``, ``yaw``) as a ``(4, 2)`` polygon, or
+    None when it has no size."""
     size, centre = item.get("size"), item.get("center")
     if not isinstance(size, list | tuple) or len(size) < 2 or centre is None:
         return None
@@ -338,7 +340,7 @@ def nearest_obstacle(model: Mapping[str, Any], width_m: float,
             best = (place(item, (d, float(pts[k, 1]))), d)
 
     for obj in model.get("objects") or ():
-        poly = _box_corners(obj)
+        poly = box_corners(obj)
         if poly is not None:
             offer({**obj, "kind": "object"}, points_in_polygon(pts, poly))
     for wall in model.get("walls") or ():

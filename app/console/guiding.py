@@ -16,13 +16,19 @@ from typing import Any
 
 import numpy as np
 
+from app.analysis.geometry2d import points_in_polygon
 from app.console import browse
 from app.console.actions import action
+from app.console.approach import box_corners
 from app.console.core import SessionCore
 from app.console.walk import StepResult
 
 BUMP_MARK_M = 0.25
 """Cells this near a place the user bumped into are obstacles for the planner."""
+FREE_UNDER_USER_M = 0.15
+"""An object's footprint is not marked this near the user: they stand there."""
+GIVE_UP_BUMPS = 3
+"""After this many bumps in a row while guided, guidance says there is no route and stops."""
 
 
 @dataclass
@@ -42,6 +48,7 @@ class Guidance:
     field: Any = None
     last: Any = None
     replans: int = 0
+    bumps: int = 0
 
 
 @dataclass
@@ -96,6 +103,11 @@ class Guide:
         for bump in self.bumps:
             bx, by = s.to_user(bump)
             cells[np.hypot(gx - bx, gy - by) <= BUMP_MARK_M] = OBSTACLE
+        # what the body walks into at its height: objects' footprints (a table top over
+        # floor the map shows free) and overhangs
+        where_user = np.hypot(gx, gy) <= FREE_UNDER_USER_M  # the user stands there: free
+        for poly in footprints(s.model):
+            cells[points_in_polygon(pts, poly).reshape(cells.shape) & ~where_user] = OBSTACLE
         rows = [bytes(r).decode("ascii") for r in cells]
         return {**s.model, "grid": {**s.model["grid"], "rows": rows}}
 
@@ -172,6 +184,14 @@ class Guide:
         g = self.current
         if g is None:
             return
+        g.bumps = g.bumps + 1 if bumped else 0
+        if g.bumps >= GIVE_UP_BUMPS:
+            text = s.phraser.join([s.msg("walking.blocked", what=s.part_word(bumped[0].what)),
+                                   s.msg("route.no_route")])
+            self.close()
+            s.say(text, "warning")
+            s.emit("guidance", text=text, arrived=False, replanned=False)
+            return
         x, y, heading = self.user_pose()
         ins = next_instruction(g.route, Pose(x, y, heading), s.phraser, from_leg=g.leg)
         if not ins.arrived:
@@ -214,8 +234,8 @@ class Guide:
         return str(best.get("class", "wall")) if best.get("kind") == "object" else "wall"
 
     def _replan(self, what: str | None) -> bool:
-        """Plan again from here to the same item; say why and the new way. False: none."""
-        from app.routes import describe_route
+        """Plan again from here to the same item; say why and the new way."""
+        from app.routes import Pose, describe_route, next_instruction
 
         s = self.s
         g = self.current
@@ -228,14 +248,18 @@ class Guide:
         route = planner.plan(target, g.item, arrive) if planner is not None else None
         lead = [s.msg("walking.blocked", what=s.part_word(what))] if what else []
         if route is None:
-            s.say(s.phraser.join([*lead, *describe_route(None, s.phraser)]), "warning")
-            s.emit("guidance", text=s.phraser.join(lead), arrived=False, replanned=False)
+            text = s.phraser.join([*lead, *describe_route(None, s.phraser)])
+            self.close()
+            s.say(text, "warning")
+            s.emit("guidance", text=text, arrived=False, replanned=False)
             return True
         lines = describe_route(route, s.phraser)[1:]
         replans = g.replans + 1
         haptics = g.haptics
         self.current = self._follow(route, planner, g.item, g.target_world)
         self.current.replans, self.current.haptics = replans, haptics
+        self.current.bumps = g.bumps
+        self.current.last = next_instruction(route, Pose(0.0, 0.0, 0.0), s.phraser)
         text = s.phraser.join([*lead, *lines])
         s.say(text, "warning" if lead else "info")
         s.emit("guidance", text=text, arrived=False, replanned=True,
@@ -265,6 +289,17 @@ class Guide:
         cue = g.field.cue(x, y, heading, waypoint=waypoint)
         g.haptics.send(cue)
         s.emit("haptic", resistance=round(cue.resistance, 3), pull=round(cue.pull, 3))
+
+
+def footprints(model: dict[str, Any]) -> list[np.ndarray]:
+    """User-frame polygons the body cannot walk through: every object's footprint and every
+    overhang's region."""
+    out = [p for p in (box_corners(o) for o in model.get("objects") or ()) if p is not None]
+    for h in model.get("hazards") or ():
+        region = np.asarray(h.get("region") or [], dtype=np.float64).reshape(-1, 2)
+        if h.get("type") == "overhang" and len(region) >= 3:
+            out.append(region)
+    return out
 
 
 def _guide(s: SessionCore) -> Guide:

@@ -176,7 +176,10 @@ class Walker:
         across = np.linspace(-r, r, 7)
         a, c = np.meshgrid(along, across)
         px, py = self.position
-        xy = np.array([px, py]) + a.ravel()[:, None] * d + c.ravel()[:, None] * side
+        # only the ground the body newly enters: where it stands now it stands already
+        keep = np.hypot(a.ravel(), c.ravel()) > r
+        a, c = a.ravel()[keep], c.ravel()[keep]
+        xy = np.array([px, py]) + a[:, None] * d + c[:, None] * side
         floor = self.floor_height(self.position)
         origins = np.column_stack([xy, np.full(len(xy), floor + HEAD_M)])
         directions = np.tile([0.0, 0.0, -1.0], (len(origins), 1))
@@ -190,7 +193,7 @@ class Walker:
             height = HEAD_M - rng
             if label in GROUND_LABELS or height < LOW_HIT_M:
                 continue
-            ahead = float(a.ravel()[k])
+            ahead = float(a[k])
             if best is None or ahead < best[1]:
                 best = (label, ahead, height)
         return best

@@ -46,8 +46,9 @@ NEAR_HAZARD_COST = 2.0
 """Cost factor of floor within the clearance of a hazard cell."""
 START_BLOCKED_COST = 4.0
 """Cost factor of a too-close cell inside the start area (the user may stand near a wall)."""
-NARROW_FACTOR = 0.5
-"""The clearance of the second attempt, as a fraction of ``clearance_m``."""
+NARROW_FACTOR = 0.85
+"""The clearance of the second attempt, as a fraction of ``clearance_m``: still about a
+body's half width (a route that keeps less walks the user into what it passes)."""
 INFLATE_M = 0.2
 """Floor within this much beyond the clearance costs :data:`INFLATE_COST` times more: where
 there is room, routes keep a wider berth (the map can be a cell off)."""
@@ -254,8 +255,11 @@ class Planner:
         cost[cells == HAZARD] = cfg.hazard_penalty
         cost[self._gaps & (cells == UNKNOWN)] *= 1.05
         cost[self._obstacle_dist < need + INFLATE_M] *= INFLATE_COST
-        cost[too_close & start_area] *= START_BLOCKED_COST
-        cost[too_close & ~start_area] = np.inf
+        # only the user's own spot may be too close (so they can step out of a tight spot):
+        # farther, even inside the start area, a too-close cell is impassable
+        own_spot = self._from_start <= min(cfg.start_radius_m, 2.0 * clearance_m)
+        cost[too_close & own_spot] *= START_BLOCKED_COST
+        cost[too_close & ~own_spot] = np.inf
         cost[self._obstacle] = np.inf
         rows, cols = np.nonzero(self._obstacle)
         points = np.stack([self.map.origin[0] + (cols + 0.5) * res,
@@ -267,13 +271,16 @@ class Planner:
     def blocked(self, points: Sequence[Sequence[float]],
                 margin_m: float | None = None) -> tuple[float, float] | None:
         """The first point of the polyline ``points`` (user frame) that passes nearer than
-        ``margin_m`` (default: half the clearance) to an obstacle cell, or None.
+        ``margin_m`` (default: the narrow clearance) to an obstacle cell, or None; the user's
+        own spot (twice the clearance around the start) is not looked at.
 
         The console asks it of the rest of a route after each step: an obstacle on the way
         (or a place the user bumped into) means planning again.
         """
         margin = self.cfg.clearance_m * NARROW_FACTOR if margin_m is None else margin_m
         res = self.map.resolution
+        # the user's own spot is where they stand: what is that near was passed already
+        own = min(self.cfg.start_radius_m, 2.0 * self.cfg.clearance_m)
         for a, b in itertools.pairwise(points):
             length = math.hypot(b[0] - a[0], b[1] - a[1])
             n = max(2, int(math.ceil(length / (res / 2.0))) + 1)
@@ -283,6 +290,7 @@ class Planner:
             ok = self.map.inside(row, col)
             near = np.zeros(len(pts), dtype=bool)
             near[ok] = self._obstacle_dist[row[ok], col[ok]] < margin + res / 2.0
+            near &= np.hypot(pts[:, 0] - self.start[0], pts[:, 1] - self.start[1]) > own
             if near.any():
                 k = int(np.argmax(near))
                 return (float(pts[k, 0]), float(pts[k, 1]))
