@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -277,6 +278,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
     pts = a.full_user_points
+    assert pts is not None                      # the pipeline sets it before detectors
     flat, inside = spec.cells(pts[:, :2])
     h = pts[:, 2]
     tol = cfg.floor_tolerance_m
@@ -393,11 +395,11 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             claimed[f.cells[:, 0], f.cells[:, 1]] = True
         found += kerbs
     # a flight is not also a ramp: sloped planes through it are its nosings
-    steps = np.zeros(spec.shape, dtype=bool)
+    flights = np.zeros(spec.shape, dtype=bool)
     for f in found:
         if f.type in ("stairs_up", "stairs_down"):
-            steps[f.cells[:, 0], f.cells[:, 1]] = True
-    near_steps = grow(steps, 2)
+            flights[f.cells[:, 0], f.cells[:, 1]] = True
+    near_steps = grow(flights, 2)
     found = [f for f in found if not f.type.startswith("ramp")
              or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
     found += _possible_drops(a, cfg, p, claimed, flat, inside)
@@ -549,7 +551,7 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
             cache[key] = _shifted(src, k * dr, k * dc, fill)
         return cache[key]
 
-    def side(dr: int, dc: int, ks: range) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def side(dr: int, dc: int, ks: range) -> tuple[Any, Any, Any]:   # three arrays
         nn = sum(at(0, dr, dc, k) for k in ks)
         ss = sum(at(1, dr, dc, k) for k in ks)
         qq = sum(at(2, dr, dc, k) for k in ks)
@@ -616,8 +618,8 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
     out = []
     walkable = a.grid.cells == WALKABLE
     sizes = np.bincount(labels[labels >= 0], minlength=count)
-    for k in np.flatnonzero(sizes >= p.kerb_min_cells):
-        region = labels == k
+    for lab in np.flatnonzero(sizes >= p.kerb_min_cells):
+        region = labels == lab
         rc = np.argwhere(region).astype(float)
         spread = np.sqrt(np.linalg.eigvalsh(np.cov((rc - rc.mean(axis=0)).T)))
         if spread[0] > p.kerb_width_cells or spread[1] * 3.5 < p.kerb_min_cells:
