@@ -7,6 +7,8 @@ import json
 import shutil
 from pathlib import Path
 
+import yaml
+
 from app.cli import main
 from app.config import ROOT, load_config
 from app.trial.logs import read_sessions
@@ -19,9 +21,18 @@ SCENE = str(ROOT / "scenes" / "seminar_room.yaml")
 
 def script(tmp_path: Path, body: str, speech: str = "text", scene: str = SCENE) -> Path:
     path = tmp_path / "t.yaml"
-    path.write_text(f"name: probe\nscene: {scene}\nspeech: {speech}\nsteps:\n{body}",
-                    encoding="utf-8")
+    path.write_text(f"name: probe\nscene: {scene}\nspeech: {speech}\nvoice: fast\n"
+                    f"steps:\n{body}", encoding="utf-8")
     return path
+
+
+def quiet_scene(tmp_path: Path) -> str:
+    """The seminar room without its description: less to listen to before the keys."""
+    data = yaml.safe_load(Path(SCENE).read_text(encoding="utf-8"))
+    data.pop("description", None)
+    path = tmp_path / "room.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return str(path)
 
 
 def events(path: Path) -> list[dict]:
@@ -36,7 +47,8 @@ def test_said_is_not_heard_when_the_next_key_cuts_it_off(tmp_path, capsys):
     # cuts it off (or replaces it before it is spoken): said, never heard to its end
     path = script(tmp_path, QUIET + "  - keys: [d, d]\n"
                   "  - expect: {said: \"1 of 2\", heard: \"2 of 2\"}\n"
-                  "  - keys: [d, d]\n  - expect: {heard: \"1 of 2\"}\n", speech="record")
+                  "  - keys: [d, d]\n  - expect: {heard: \"1 of 2\"}\n", speech="record",
+                  scene=quiet_scene(tmp_path))
     log = tmp_path / "h.jsonl"
     code = main(["trial", str(path), "--log", str(log), "--quiet"])
     out = capsys.readouterr()
@@ -56,8 +68,8 @@ def test_listening_time_is_the_backend_s_timing(tmp_path, capsys):
     body = QUIET + "  - key: d\n  - wait: {event: quiet, timeout: 60}\n"
     for speech in ("text", "record"):
         log = tmp_path / f"{speech}.jsonl"
-        assert main(["trial", str(script(tmp_path, body, speech)), "--log", str(log),
-                     "--quiet"]) == 0
+        path = script(tmp_path, body, speech, scene=quiet_scene(tmp_path))
+        assert main(["trial", str(path), "--log", str(log), "--quiet"]) == 0
         ends = [e for e in events(log) if e["type"] == "speech_end"]
         assert ends and all("spoken_s" in e for e in ends)
         (whole,) = [r for r in summarise(read_sessions(log, lambda n: None))
