@@ -401,8 +401,8 @@ def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.nda
     Returns:
         The returns of each shelf (``[members]`` when it is one thing, or no shelf).
     """
-    if s.height < 1.0 or s.length < 2 * p.shelf_min_m:
-        return [members]
+    if s.height < 1.0 or s.length < 2 * p.shelf_min_m or not (s.levels >= 3 or s.hollow):
+        return [members]                  # not a row of shelves (boards or open)
     c, axis, u, v = _axes(members[:, :2])
     if float(np.ptp(u)) < float(np.ptp(v)):
         axis = np.array([-axis[1], axis[0]])
@@ -431,7 +431,9 @@ def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.nda
                                                       np.flatnonzero(d == -1), strict=True)]
     edges = [-np.inf, *cuts, np.inf]
     parts = [members[(u >= a) & (u < b)] for a, b in pairwise(edges)]
-    return parts if all(len(q) >= MIN_POINTS for q in parts) else [members]
+    long_enough = all(len(q) >= MIN_POINTS and _rectangle(q[:, :2])[1] >= p.shelf_min_m
+                      for q in parts)
+    return parts if long_enough else [members]
 
 
 def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
