@@ -124,3 +124,15 @@ def test_an_obstacle_is_urgent_only_on_the_way_within_two_metres(item, urgent):
     assert bool(urgent_ahead({"hazards": [], "objects": [item]})) is urgent
     warning_only = _drop(1.5, severity="warning")
     assert urgent_ahead({"hazards": [warning_only], "objects": []}) == []
+
+
+@pytest.mark.parametrize(("block", "early_line"), [(1, 99), (10, 100), (37, 111)])
+def test_the_sector_is_complete_at_the_same_line_whatever_the_blocks(block, early_line):
+    cfg = _config(30.0)
+    sim = Simulator.from_scene_file(scene_path("office"), cfg)
+    stream = ScanStream(cfg.scanner, cfg.analysis)
+    for b in sim.lines(seed=cfg.analysis.seed, block=block):
+        stream.feed(b)
+    # 2 x 30 degrees at 0.6 degrees a line, to the whole degree: the 99th line reaches the
+    # last degree of the sector; a block ends at or after it
+    assert stream.early_line == early_line and stream.work.analyses == 1
