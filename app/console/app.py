@@ -27,6 +27,7 @@ from prompt_toolkit.output import ColorDepth, Output
 from prompt_toolkit.patch_stdout import patch_stdout
 from prompt_toolkit.styles import Style
 
+from app.console.core import run_keys
 from app.console.session import ConsoleSession
 
 log = logging.getLogger("guidedog.console")
@@ -120,18 +121,7 @@ class ConsoleApp:
 
     def _work(self) -> None:
         try:
-            if self._start:
-                self.session.start()
-                self._invalidate()
-            while not self.session.done:
-                name = self._keys.get()
-                if name is None:
-                    break
-                try:
-                    self.session.handle_key(name)
-                except Exception:  # a bug in one action must not end the session
-                    log.exception("key %s failed", name)
-                self._invalidate()
+            run_keys(self.session, self._keys, self._start, after=self._invalidate)
         finally:
             self._call(self._exit)
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import math
+import queue
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -48,6 +49,27 @@ FLOOR_CHECK_BEYOND_M = 0.5
 """The floor that must be seen before a step forward runs from the step's end to this far
 beyond the body's front (nearer, the scanner's blind cone hides the floor until a step
 has been taken towards it; earlier scans fill it in)."""
+
+
+def run_keys(session: SessionCore, keys: queue.Queue[str | None], start: bool,
+             after: Callable[[], None] | None = None) -> None:
+    """A front end's worker: ``session.start()`` (when ``start``), then every key of ``keys``
+    in order until the session is over or ``None`` comes; a failing action is logged, never
+    fatal. ``after`` runs after the start and after each key (the prompt's redraw)."""
+    if start:
+        session.start()
+        if after is not None:
+            after()
+    while not session.done:
+        name = keys.get()
+        if name is None:
+            break
+        try:
+            session.handle_key(name)
+        except Exception:  # a bug in one action must not end the session
+            log.exception("key %s failed", name)
+        if after is not None:
+            after()
 
 
 def priority_of(hazard: Mapping[str, Any]) -> Priority:

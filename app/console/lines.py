@@ -15,7 +15,6 @@ that runs the session, as :class:`~app.console.app.ConsoleApp` does.
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
 import queue
 import select
@@ -23,9 +22,7 @@ import threading
 from collections.abc import Iterator
 from typing import IO
 
-from app.console.core import SessionCore
-
-log = logging.getLogger("guidedog.console")
+from app.console.core import SessionCore, run_keys
 
 ESCAPE_WAIT_S = 0.05
 """A lone Escape byte followed by nothing within this time is the Escape key."""
@@ -136,16 +133,7 @@ class LineConsole:
 
     def _work(self) -> None:
         try:
-            if self._start:
-                self.session.start()
-            while not self.session.done:
-                name = self._keys.get()
-                if name is None:
-                    break
-                try:
-                    self.session.handle_key(name)
-                except Exception:  # a bug in one action must not end the session
-                    log.exception("key %s failed", name)
+            run_keys(self.session, self._keys, self._start)
         finally:
             self._keys.put(None)
 

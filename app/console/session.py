@@ -17,8 +17,6 @@ Typical headless use::
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
 from typing import Any
 
 from app.config import Config
@@ -38,20 +36,11 @@ ACTION_MODULES = (nav, elements, moves, guiding)
 class ConsoleSession(SessionCore):
     """The core with guidance wired in (see :class:`~app.console.core.SessionCore`).
 
-    Args:
-        config: the merged configuration (``console``, ``speech``, ``analysis``).
-        announcer: the one output channel.
-        surveyor: where scans come from.
-        phraser: the phrasing (default: from ``config.speech``).
-        on_event: receives ``(type, **fields)`` for every trial-log event.
-        sleep: waits between scanner retries (injected in tests).
+    Takes the core's arguments (config, announcer, surveyor; phraser, on_event, sleep).
     """
 
-    def __init__(self, config: Config, announcer: Announcer, surveyor: Surveyor, *,
-                 phraser: Phraser | None = None, on_event: EventSink | None = None,
-                 sleep: Callable[[float], None] = time.sleep) -> None:
-        super().__init__(config, announcer, surveyor, phraser=phraser, on_event=on_event,
-                         sleep=sleep)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self.guide = guiding.Guide(self)
         self.after_walk.append(self.guide.after_step)
         self.on_close.append(self.guide.close)

@@ -282,10 +282,7 @@ class Planner:
         # the user's own spot is where they stand: what is that near was passed already
         own = min(self.cfg.start_radius_m, 2.0 * self.cfg.clearance_m)
         for a, b in itertools.pairwise(points):
-            length = math.hypot(b[0] - a[0], b[1] - a[1])
-            n = max(2, int(math.ceil(length / (res / 2.0))) + 1)
-            t = np.linspace(0.0, 1.0, n)
-            pts = np.stack([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])], axis=1)
+            pts = _segment_points(a, b, res / 2.0)
             row, col = self.map.cell_of(pts)
             ok = self.map.inside(row, col)
             near = np.zeros(len(pts), dtype=bool)
@@ -386,11 +383,7 @@ class Planner:
     def _segment_rank(self, layers: _Layers, a: tuple[float, float],
                       b: tuple[float, float]) -> tuple[int, bool]:
         """The worst rank of the cells a segment crosses, and whether it keeps clear."""
-        res = self.map.resolution
-        length = math.hypot(b[0] - a[0], b[1] - a[1])
-        n = max(2, int(math.ceil(length / (res / 4.0))) + 1)
-        t = np.linspace(0.0, 1.0, n)
-        pts = np.stack([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])], axis=1)
+        pts = _segment_points(a, b, self.map.resolution / 4.0)
         row, col = self.map.cell_of(pts)
         ok = self.map.inside(row, col)
         if not ok.all():
@@ -438,6 +431,14 @@ class Planner:
                             through_unknown=RANK_UNKNOWN in seg_ranks,
                             through_hazard=RANK_HAZARD in seg_ranks))
         return tuple(legs)
+
+
+def _segment_points(a: Sequence[float], b: Sequence[float], spacing: float) -> np.ndarray:
+    """``(N, 2)`` points from ``a`` to ``b``, both ends included, at most ``spacing`` apart."""
+    length = math.hypot(b[0] - a[0], b[1] - a[1])
+    n = max(2, int(math.ceil(length / spacing)) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    return np.stack([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])], axis=1)
 
 
 def _segment_clear(obstacles: np.ndarray, a: tuple[float, float], b: tuple[float, float],
