@@ -217,18 +217,26 @@ def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardPar
 
 def _region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
                     inside: np.ndarray, keep: np.ndarray,
-                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray, float]:
-    """The returns over a region's cells as a profile away from the user: distance along the
-    line to the region's nearest cell and height, within ``half_width_m`` of that line."""
+                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """The returns over a region's cells as a profile up the flight: distance along its
+    uphill direction (a plane fitted to the returns; the line of sight to the region's
+    nearest cell when they are level) and height, within ``half_width_m`` of the line
+    through the region's middle."""
     gx, gy = spec.centers()
     d = np.hypot(gx, gy)
     r, c = np.unravel_index(np.argmin(np.where(region, d, np.inf)), region.shape)
     axis = np.array([gx[r, c], gy[r, c]]) / max(float(d[r, c]), 1e-9)
     sel = inside & keep & region.ravel()[np.where(inside, flat, 0)]
-    xy = pts[sel, :2]
-    lateral = np.abs(xy @ np.array([-axis[1], axis[0]]))
-    near = lateral < half_width_m
-    return xy[near] @ axis, pts[sel, 2][near], float(d[r, c])
+    xy, z = pts[sel, :2], pts[sel, 2]
+    if len(xy) < 20:
+        return np.zeros(0), np.zeros(0)
+    middle = xy.mean(axis=0)
+    coef = np.linalg.lstsq(np.c_[xy - middle, np.ones(len(xy))], z, rcond=None)[0]
+    if np.hypot(coef[0], coef[1]) > 0.05:             # steeper than 1 in 20: a flight's way
+        axis = coef[:2] / np.hypot(coef[0], coef[1])
+    rel = xy - middle
+    near = np.abs(rel @ np.array([-axis[1], axis[0]])) < half_width_m
+    return rel[near] @ axis, z[near]
 
 
 def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec,
@@ -366,7 +374,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                     break
         cells = np.argwhere(region)
         # stairs only from consistent riser and tread pairs along the flight's profile
-        ps, pz, _ = _region_profile(region, spec, pts, flat, inside,
+        ps, pz = _region_profile(region, spec, pts, flat, inside,
                                     (h > -tol) & (h <= cfg.z_max_m) & ~on_walls)
         fl = flight(ps, pz, a.floor.offset, p) if st is not None or len(lv) >= 2 else None
         if fl is not None and fl.steps >= 2:
