@@ -554,6 +554,9 @@ class SessionCore:
                     self.emit("refused", position=[round(v, 3) for v in walker.position],
                               heading=round(walker.heading, 1), reason="floor_unseen",
                               text=text)
+                    results.append(StepResult("refused", "floor", walker.position,
+                                              walker.heading, self.config.console.step_m))
+                    self._after(results[-1:])
                     break
                 d = min(self.config.console.step_m, remaining)
                 r = walker.step(sign * d)

@@ -173,11 +173,12 @@ class Guide:
         from app.routes import Pose, next_instruction
 
         s = self.s
-        bumped = [r for r in results if r.kind in ("bump", "fall")]
+        # a refused step (the floor ahead unseen) is planned round as if bumped into
+        bumped = [r for r in results if r.kind in ("bump", "fall", "refused")]
         for r in bumped:
             h = math.radians(r.heading)
             reach = (r.distance if r.distance is not None else 0.0) + 0.05
-            if r.kind == "fall":
+            if r.kind in ("fall", "refused"):
                 reach = s.config.console.step_m
             self.bumps.append((r.position[0] + reach * math.cos(h),
                                r.position[1] + reach * math.sin(h)))
@@ -186,8 +187,7 @@ class Guide:
             return
         g.bumps = g.bumps + 1 if bumped else 0
         if g.bumps >= GIVE_UP_BUMPS:
-            text = s.phraser.join([s.msg("walking.blocked", what=s.part_word(bumped[0].what)),
-                                   s.msg("route.no_route")])
+            text = s.phraser.join([self._why(bumped[0].what), s.msg("route.no_route")])
             self.close()
             s.say(text, "warning")
             s.emit("guidance", text=text, arrived=False, replanned=False)
@@ -233,6 +233,13 @@ class Guide:
             return "unknown"
         return str(best.get("class", "wall")) if best.get("kind") == "object" else "wall"
 
+    def _why(self, what: str) -> str:
+        """ "Blocked: chair", or for a refused step "I cannot see the floor ahead"."""
+        s = self.s
+        if what == "floor":
+            return s.msg("walking.floor_unseen")
+        return s.msg("walking.blocked", what=s.part_word(what))
+
     def _replan(self, what: str | None) -> bool:
         """Plan again from here to the same item; say why and the new way."""
         from app.routes import Pose, describe_route, next_instruction
@@ -246,7 +253,7 @@ class Guide:
 
         arrive = s.config.routes.arrive_m + item_extent(g.item)
         route = planner.plan(target, g.item, arrive) if planner is not None else None
-        lead = [s.msg("walking.blocked", what=s.part_word(what))] if what else []
+        lead = [self._why(what)] if what else []
         if route is None:
             text = s.phraser.join([*lead, *describe_route(None, s.phraser)])
             self.close()

@@ -44,8 +44,9 @@ class StepResult:
     """What one step or turn did.
 
     Attributes:
-        kind: ``moved``, ``turned``, ``bump`` (something in the way; not moved) or ``fall``
-            (the floor drops away; not moved).
+        kind: ``moved``, ``turned``, ``bump`` (something in the way; not moved), ``fall``
+            (the floor drops away; not moved) or ``refused`` (the console did not take the
+            step: the floor ahead was not seen).
         what: for a bump, the label of what was hit (``chair``, ``wall`` ...); for a fall,
             the floor feature (``stairs``, ``drop_off``, ``step``).
         position: the user's position in the scene after it, metres.
@@ -55,7 +56,7 @@ class StepResult:
             a shelf), how high above the floor, metres; else None.
     """
 
-    kind: Literal["moved", "turned", "bump", "fall"]
+    kind: Literal["moved", "turned", "bump", "fall", "refused"]
     what: str
     position: tuple[float, float]
     heading: float

@@ -60,14 +60,15 @@ def test_walk_from_a_script_steps_in_half_metres_and_stops_at_the_kerb(console_c
         kinds = [r.kind for r in results]
         # four steps to the kerb's edge, then a fall, or the step refused because the
         # floor beyond the edge is not seen
-        assert kinds[:4] == ["moved"] * 4 and kinds[4:] in (["fall"], [])
+        assert kinds[:4] == ["moved"] * 4 and kinds[4:] in (["fall"], ["refused"])
         types = [t for t, _ in events]
         assert [t for t in types if t in ("walk", "collision", "refused")] == ["walk"] * 4 + (
-            ["collision"] if kinds[4:] else ["refused"])
+            ["collision"] if kinds[4:] == ["fall"] else ["refused"])
         assert types.count("scan_done") == 5  # a first look, then one a step
         texts = [a.text for a in session.announcer.history]
         assert texts.count("Forward 50 centimetres") == 4
-        end = "Fall: drop-off" if kinds[4:] else "I cannot see the floor ahead; the step is refused"
+        end = ("Fall: drop-off" if kinds[4:] == ["fall"]
+               else "I cannot see the floor ahead; the step is refused")
         assert texts[-1] == end
         # the kerb was said again as it neared, and "Stop" before the edge
         stop = next(i for i, t in enumerate(texts) if t.startswith("Stop"))
