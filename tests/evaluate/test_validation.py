@@ -3,8 +3,9 @@
 Seeds from 1,000,000 up are the validation set: measured, never tuned on. This test runs a
 small sample of it (``SAMPLE``: scenes per sensor profile, from seed 1,000,000) through
 ``guidedog evaluate`` and compares with ``baseline.json``, recorded honestly from the engine
-as it was: every recall and precision may not drop more than ``MARGIN`` below its recorded
-rate, and false urgent warnings and missed drops may not be more than recorded. When a change
+as it was: every recall and precision may not drop more than ``MARGIN`` (or one item of the
+recorded count, whichever is more: the samples are small) below its recorded rate, and false
+urgent warnings and missed drops may not be more than recorded. When a change
 makes the engine better, record the new figures (and say so in the commit):
 
     .venv/bin/python -m tests.evaluate.test_validation
@@ -74,7 +75,7 @@ def _worse(name: str, now: dict[str, Any], then: dict[str, Any]) -> list[str]:
                        f"{rec['recall'][1]}: the generator or the truth changed; record again")
         for what in ("recall", "precision"):
             (k, n), (k0, n0) = cur[what], rec[what]
-            if n0 >= MIN_N and n and k / n < k0 / n0 - MARGIN:
+            if n0 >= MIN_N and n and k / n < k0 / n0 - max(MARGIN, 1.0 / n0) - 1e-9:
                 bad.append(f"{name}: {kind} {what} {k} of {n} ({100 * k / n:.0f} percent), "
                            f"recorded {k0} of {n0} ({100 * k0 / n0:.0f} percent)")
             if n0 >= MIN_N and not n and what == "precision":
@@ -102,10 +103,13 @@ def test_a_drop_in_recall_or_one_more_false_urgent_warning_fails():
     same = json.loads(json.dumps(then))
     assert _worse("p", same, then) == []
     worse = json.loads(json.dumps(then))
-    worse["kinds"]["doors"]["recall"] = [7, 10]
+    worse["kinds"]["doors"]["recall"] = [6, 10]          # two items fewer of ten
     worse["false_urgent"] = 2
     bad = _worse("p", worse, then)
-    assert len(bad) == 2 and "doors recall 7 of 10" in bad[0] and "false urgent 2" in bad[1]
+    assert len(bad) == 2 and "doors recall 6 of 10" in bad[0] and "false urgent 2" in bad[1]
+    one = json.loads(json.dumps(then))
+    one["kinds"]["doors"]["recall"] = [7, 10]               # one item fewer: within the margin
+    assert _worse("p", one, then) == []
     slight = json.loads(json.dumps(then))
     slight["kinds"]["doors"]["precision"] = [16, 19]       # 84 against 89 percent: in margin
     assert _worse("p", slight, then) == []
