@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.analysis.stream import SECTOR_HALF_DEG, ScanStream, StreamResult
+from app.analysis.stream import SECTOR_HALF_DEG, EarlyWarning, ScanStream, StreamResult
 from app.config import Config
 from app.phrasing.phrases import Phraser
 from app.scan.lines import ScanLines
@@ -113,3 +113,32 @@ def spoken(result: StreamResult, phraser: Phraser) -> tuple[list[str], list[str]
         text = phraser.hazard(item) if kind == "hazard" else phraser.object(item)
         said.append(phraser.message(f"stream.{c.change}", item=text))
     return early, said
+
+
+def stream_sweep(config: Config, *, block: int = BLOCK_LINES, progress: Any = None,
+                 on_warning: Callable[[list[EarlyWarning]], object] | None = None,
+                 **devices: Any) -> StreamResult:
+    """One sweep of the scanner (or its emulator) streamed as its lines arrive: the early
+    warnings come during the sweep, the full analysis of the sweep's final lines at the end.
+
+    Args:
+        config: the configuration (``sources`` for the ports, ``scanner`` for the sweep).
+        block: lines a block.
+        progress: the sweep's progress callback.
+        on_warning: called during the sweep with the early warnings, as soon as they are
+            found (to say them then).
+        **devices: passed to :class:`app.hardware.sweep.HardwareScanner` (``laser``, ``servo``).
+    """
+    from app.hardware.sweep import HardwareScanner
+
+    stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS,
+                        source={"kind": "scanner", "name": "scanner"})
+
+    def feed(lines: ScanLines) -> None:
+        warned = stream.feed(lines)
+        if warned and on_warning is not None:
+            on_warning(warned)
+
+    with HardwareScanner(config, **devices) as scanner:
+        lines = scanner.sweep(progress, on_lines=feed, block=block)
+    return stream.finish(lines)

@@ -253,13 +253,19 @@ class ScanStream:
                       for kind, item in urgent_ahead(a.model, self.sector_half_deg)]
         return list(self.early)
 
-    def finish(self) -> StreamResult:
+    def finish(self, lines: ScanLines | None = None) -> StreamResult:
         """The full analysis of the whole sweep, and the corrections of the early warnings.
 
         A sweep that never covered the sector ahead had no early analysis; it is analysed
         once, at the end, like any whole scan.
+
+        Args:
+            lines: the whole sweep's lines as the source finally made them (the hardware
+                sweep maps its clock with both comparisons only at the end), analysed instead
+                of the blocks fed; None analyses the blocks fed.
         """
-        final = self._analyze(self.points)
+        points = self.points if lines is None else assemble(lines, self.geom).points
+        final = self._analyze(points)
         return StreamResult(final, list(self.early), corrections(self.early, final.model,
                                                                  self.sector_half_deg),
                             self.early_line, self.work.lines)

@@ -39,10 +39,14 @@ from app.scan.lines import ScanLines, beam_times_ms, interpolate_phi
 from app.signals import terminations_raise
 
 ProgressCallback = Callable[[float], None]
+LinesCallback = Callable[[ScanLines], object]
 
 #: Implausible position replies in a row (stale or forged status packets) before the sweep
 #: is refused.
 MAX_IMPLAUSIBLE = 20
+
+#: Host milliseconds between the two clock comparisons before a streamed sweep.
+RATE_WINDOW_MS = 250.0
 
 #: The fractions of the sweep at which the progress callback is called.
 PROGRESS_MARKS = (0.25, 0.5, 0.75)
@@ -285,11 +289,17 @@ class HardwareScanner:
                                     f"(goal {goal})")
             time.sleep(self.poll_interval_s)
 
-    def sweep(self, progress: ProgressCallback | None = None) -> ScanLines:
+    def sweep(self, progress: ProgressCallback | None = None,
+              on_lines: LinesCallback | None = None, block: int = 10) -> ScanLines:
         """One sweep: the servo turns ``sweep_deg`` while the laser streams; then it goes home.
 
         Args:
             progress: called with 0.25, 0.5 and 0.75 as the servo passes those fractions.
+            on_lines: called during the sweep with each ``block`` of lines as they arrive
+                (:meth:`app.analysis.stream.ScanStream.feed`): provisional lines, their clock
+                mapped with the rate seen so far and their angles from the reads so far. The
+                lines returned at the end are mapped with both clock comparisons.
+            block: lines a block for ``on_lines``.
 
         Returns:
             The lines of the sweep (``stamp_ms`` from the start of the motion).
@@ -302,17 +312,28 @@ class HardwareScanner:
         self.open()
         try:
             with terminations_raise():
-                lines = self._sweep(progress)
+                lines = self._sweep(progress, on_lines, block)
                 self._move(self.start_pos, self.home_speed, "returning home")
             return lines
         except BaseException:
             self.close()
             raise
 
-    def _sweep(self, progress: ProgressCallback | None) -> ScanLines:
+    def _sweep(self, progress: ProgressCallback | None, on_lines: LinesCallback | None = None,
+               block: int = 10) -> ScanLines:
         g = self.geom
+        pre = self.laser.sync_clock() if on_lines is not None else None
         self._move(self.start_pos, self.home_speed, "going to the start")
         sync0 = self.laser.sync_clock()
+        rate0 = 1.0
+        if pre is not None:
+            # the clock rate before the sweep, for the lines handed on during it: two
+            # comparisons at least RATE_WINDOW_MS apart (the scans' arrival times are no clock)
+            wait_ms = RATE_WINDOW_MS - (sync0.host_ms - pre.host_ms)
+            if wait_ms > 0:
+                time.sleep(wait_ms / 1000.0)
+                sync0 = self.laser.sync_clock()
+            rate0 = (sync0.sensor_ms - pre.sensor_ms) / (sync0.host_ms - pre.host_ms)
         self.laser.start_stream(self.request)
         # The poller thread starts the motion, so the stream is read from its first scan.
         poller = _Poller(self.servo, self.start_pos, self.end_pos, self.tolerance,
@@ -322,11 +343,15 @@ class HardwareScanner:
         scans: list[Scan] = []
         marks = list(PROGRESS_MARKS)
         cap_s = g.sweep_time_s * 3 + 5 * self.timeout_s
+        sent = 0
         try:
             while True:
                 scan = self.laser.read_scan()
                 scans.append(scan)
                 poller.raise_if_failed()
+                if on_lines is not None and len(scans) - sent >= block:
+                    sent = self._provisional(scans, sent, block, poller, sync0, rate0,
+                                             on_lines)
                 frac = poller.fraction()
                 while marks and frac >= marks[0]:
                     mark = marks.pop(0)
@@ -350,18 +375,48 @@ class HardwareScanner:
         assert arrived is not None and poller.goal_host_ms is not None
         return self._lines(scans, reads, sync0, sync1, poller.goal_host_ms, arrived)
 
+    def _provisional(self, scans: Sequence[Scan], sent: int, block: int, poller: _Poller,
+                     sync0: ClockSync, rate: float, on_lines: LinesCallback) -> int:
+        """Hand the next ``block`` scans to ``on_lines`` once the reads cover them, their
+        clock mapped from ``sync0`` at ``rate``; returns how many scans have been handed on
+        (or skipped: those before the motion)."""
+        reads, _ = poller.snapshot()
+        goal = poller.goal_host_ms
+        chunk = scans[sent:sent + block]
+        if goal is None or not reads or reads[-1].host_ms < chunk[-1].host_ms:
+            return sent                         # the reads do not reach these lines yet
+
+        def sensor(h: np.ndarray | float) -> np.ndarray:
+            return sync0.sensor_ms + rate * (np.asarray(h, dtype=np.float64) - sync0.host_ms)
+
+        read_t = sensor(np.array([r.host_ms for r in reads]))
+        read_p = np.array([r.position for r in reads], dtype=np.float64)
+        order = np.argsort(read_t, kind="stable")
+        read_t, read_p = read_t[order], read_p[order]
+        keep_r = np.concatenate([[True], np.diff(read_t) > 0])
+        t_begin = float(sensor(goal))
+        line_ms = self.geom.beams * self.geom.step_time_us / 1000.0
+        kept = [s for s in chunk if s.stamp_ms + line_ms >= t_begin]
+        if kept:
+            on_lines(self._make_lines(kept, read_t[keep_r], read_p[keep_r], t_begin))
+        return sent + len(chunk)
+
+    def _rate(self, scans: Sequence[Scan]) -> float:
+        """Sensor ms per host ms, from the stream itself (the time scale, in emulation)."""
+        rate = 1.0
+        if len(scans) >= 2:
+            a, b = scans[0], scans[-1]
+            if b.host_ms > a.host_ms and b.stamp_ms > a.stamp_ms:
+                rate = (b.stamp_ms - a.stamp_ms) / (b.host_ms - a.host_ms)
+        return rate
+
     def _margin_ms(self, scans: Sequence[Scan]) -> float:
         """Host ms to keep streaming after the servo's arrival: a few lines of sensor time.
 
         The scan that starts at the arrival is complete one line later; the sensor's clock
         rate (the time scale, in emulation) is estimated from the stream itself.
         """
-        rate = 1.0
-        if len(scans) >= 2:
-            a, b = scans[0], scans[-1]
-            if b.host_ms > a.host_ms and b.stamp_ms > a.stamp_ms:
-                rate = (b.stamp_ms - a.stamp_ms) / (b.host_ms - a.host_ms)
-        return 3 * self.geom.line_period_ms / rate
+        return 3 * self.geom.line_period_ms / self._rate(scans)
 
     def _arrival_knot(self, t: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Add the moment the servo reached the end, extrapolated at its constant speed.
@@ -418,15 +473,22 @@ class HardwareScanner:
         kept = [s for s, k in zip(scans, keep, strict=True) if k]
         if not kept:
             raise ProtocolError("laser: no scan line fell within the sweep")
+        lines = self._make_lines(kept, read_t, read_p, t_begin)
+        self.last = SweepInfo(lines=len(kept), scans=len(scans), reads=len(reads),
+                              clock_rate=rate, duration_ms=t_end - t_begin)
+        return lines
+
+    def _make_lines(self, kept: Sequence[Scan], read_t: np.ndarray, read_p: np.ndarray,
+                    t_begin: float) -> ScanLines:
+        """Scans to lines: ranges, and each beam's angle from the reads (sensor times)."""
+        g = self.geom
         for s in kept:
             if s.values_mm.size != g.beams:
                 raise ProtocolError(f"laser: {s.values_mm.size} beams, expected {g.beams}")
         dmin = getattr(self.laser, "dmin_mm", 23)
         ranges = np.stack([s.ranges_m(dmin) for s in kept]).astype(np.float32)
-        abs_stamps = stamps[keep]
+        abs_stamps = np.array([s.stamp_ms for s in kept], dtype=np.float64)
         phi = interpolate_phi(beam_times_ms(abs_stamps, g), read_t, read_p, g)
-        self.last = SweepInfo(lines=len(kept), scans=len(scans), reads=len(reads),
-                              clock_rate=rate, duration_ms=t_end - t_begin)
         return ScanLines(stamp_ms=abs_stamps - t_begin, ranges_m=ranges,
                          phi_deg=phi.astype(np.float64))
 

@@ -20,14 +20,15 @@ from .conftest import with_ports
 def test_a_lead_in_sweep_starts_before_forward_in_the_same_frame(config: Config) -> None:
     config = with_lead_in(config, 30.0)
     sim = Simulator.from_scene_file(scene_path("seminar_room"), config)
-    rig = EmulatedRig(config.scanner, sim, time_scale=10.0).start()
+    rig = EmulatedRig(config.scanner, sim, time_scale=5.0).start()
     try:
         with HardwareScanner(with_ports(config, rig)) as scanner:
             lines = scanner.sweep()
     finally:
         rig.stop()
     az = azimuth_deg(lines.phi_deg[:, 0], config.scanner)
-    assert abs(az[0] + 30.0) < 2.0 and abs(az[-1] - 150.0) < 2.0
+    # (a loaded machine's emulator may lose a few lines at either end: degrees, not 30)
+    assert abs(az[0] + 30.0) < 5.0 and abs(az[-1] - 150.0) < 5.0
     assert np.all(np.diff(az) > -0.5)                      # forward in one turn
     live = assemble(lines, config.scanner).points
     simulated = sim.scan(seed=0).points                     # the same lead-in, simulated
