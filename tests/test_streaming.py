@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import pytest
@@ -18,6 +19,11 @@ from tests.conftest import scene_path
 def _run(name: str):
     config = with_lead_in(load_config(), 30.0)
     sim = Simulator.from_scene_file(scene_path(name), config)
+    # half a metre nearer along +x than the scene's scanner (stairwell_down's edge is at
+    # 2 metres, the line of urgency)
+    pose = sim.scene.scanner
+    sim = sim.with_pose(dataclasses.replace(pose, position=(pose.position[0] + 0.5,
+                                                            pose.position[1])))
     return stream_scan(lambda: sim.lines(seed=config.analysis.seed, block=BLOCK_LINES), config,
                        {"kind": "scene", "name": name})
 

@@ -32,10 +32,14 @@ def _config(lead_in_deg: float):
 
 
 @functools.cache
-def _run(name: str, lead_in_deg: float = 30.0):
-    """Stream one scene's simulated sweep; the stream, what each block returned, the result."""
+def _run(name: str, lead_in_deg: float = 30.0, nearer_m: float = 0.0):
+    """Stream one scene's simulated sweep (the scanner ``nearer_m`` further along +x); the
+    stream, what each block returned, the result."""
     cfg = _config(lead_in_deg)
     sim = Simulator.from_scene_file(scene_path(name), cfg)
+    pose = sim.scene.scanner
+    sim = sim.with_pose(dataclasses.replace(pose, position=(pose.position[0] + nearer_m,
+                                                            pose.position[1])))
     stream = ScanStream(cfg.scanner, cfg.analysis, detectors=DETECTORS)
     fed = []
     for block in sim.lines(seed=cfg.analysis.seed, block=BLOCK):
@@ -46,7 +50,9 @@ def _run(name: str, lead_in_deg: float = 30.0):
 
 
 def test_a_drop_ahead_is_warned_before_the_sweep_ends():
-    stream, fed, result = _run("stairwell_down")
+    # half a metre nearer than the scene's scanner, which sees the edge at 2 metres, the line
+    # of urgency
+    stream, fed, result = _run("stairwell_down", nearer_m=0.5)
     assert result.early_line is not None and result.early_line < result.lines
     # a third of the sweep: 2 x 30 degrees of lead-in of 180
     assert result.early_line <= 0.4 * result.lines

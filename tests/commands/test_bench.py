@@ -8,12 +8,19 @@ import json
 import pytest
 
 from app.cli import main
+from app.config import ROOT
 
 
 def test_bench_reports_the_first_warning_and_the_cost_per_block(tmp_path, capsys) -> None:
     out = tmp_path / "bench.json"
+    # the bundled stairwell with its scanner half a metre nearer the edge (2 metres away in
+    # the scene, the line of urgency)
+    text = (ROOT / "scenes" / "stairwell_down.yaml").read_text()
+    assert "position: [1.5, 2.0]" in text
+    scene = tmp_path / "stairwell_nearer.yaml"
+    scene.write_text(text.replace("position: [1.5, 2.0]", "position: [2.0, 2.0]", 1))
     rc = main(["bench", "--points", "1000", "--runs", "1", "--no-speech", "--stream-runs", "1",
-               "--lead-in", "30", "--out", str(out)])
+               "--lead-in", "30", "--stream-scene", str(scene), "--out", str(out)])
     printed = capsys.readouterr().out
     assert rc == 0
     stream = json.loads(out.read_text())["stream"]
