@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from app.analysis.geometry2d import nearest_in_polygon, placed
+from app.analysis.geometry2d import nearest_in_polygon, placed, point_in_polygon
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.params import ObjectParams, detector_params
@@ -29,6 +29,7 @@ from app.vocabulary import ObjectClass
 CELL_M = 0.05
 MIN_POINTS = 12
 WALL_CLEAR_M = 0.06          # returns this close to a wall's face belong to the wall
+FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
 
 
 @dataclass(frozen=True)
@@ -206,6 +207,8 @@ def classify(s: Shape, planar: bool = False,
     if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
             and s.head_ratio < 0.75:
         return "person", 0.7
+    if H >= 1.0 and (FURNITURE_M[0] < L or FURNITURE_M[1] < W):
+        return "unknown", 0.3         # larger than furniture: several things, seen as one
     if H >= 1.0 and L >= 0.35:
         if s.levels >= 3 or s.hollow:
             return "shelf", 0.6
@@ -535,8 +538,12 @@ def _object_item(members: np.ndarray, s: Shape, p: ObjectParams,
                  planar: bool = False) -> tuple[dict[str, Any] | None, list[tuple]]:
     if s.height < 0.1 or (s.length < 0.08 and s.height < 0.3):
         return None, []                             # a speck: noise, not a thing
-    cls, conf = classify(s, planar, p)
     centre, length, width, yaw = np.array(s.centre), s.length, s.width, s.yaw
+    inner = _corners(centre, length - 2 * p.stand_radius_m, width - 2 * p.stand_radius_m, yaw)
+    if length > 2 * p.stand_radius_m and width > 2 * p.stand_radius_m \
+            and point_in_polygon(np.zeros(2), inner):
+        return None, []          # around the sensor's foot: its stand (a cart), not a thing
+    cls, conf = classify(s, planar, p)
     corners = _corners(centre, length, width, yaw)
     near = nearest_in_polygon(corners)
     item = {"class": cls, "center": [round(float(centre[0]), 3), round(float(centre[1]), 3)],

@@ -151,3 +151,17 @@ def test_a_cupboard_half_hidden_behind_a_sofa_does_not_hang():
     cupboard = {"class": "cupboard", "position": [4.2, 3.0], "size": [1.0, 0.5, 1.9], "yaw": 90}
     m = model_of(objects=[sofa, cupboard])
     assert not [h for h in m["hazards"] if h["type"] == "overhang"], m["hazards"]
+
+
+def test_a_thing_all_round_the_sensors_foot_is_its_stand(p):
+    cart = replace(BASE, length=1.0, width=0.9, height=1.0, centre=(0.1, -0.05))
+    pts = np.column_stack([np.random.default_rng(0).uniform(-0.4, 0.5, (50, 2)),
+                           np.full(50, 0.8)])
+    assert ob._object_item(pts, cart, p) == (None, [])
+    beside = replace(cart, centre=(0.9, 0.0))            # the user's foot at its edge
+    assert ob._object_item(pts, beside, p)[0] is not None
+
+
+def test_a_tall_blob_larger_than_furniture_has_no_class(p):
+    blob = replace(BASE, length=4.0, width=1.6, height=1.7, mid_share=0.8)
+    assert ob.classify(blob, p=p)[0] == "unknown"
