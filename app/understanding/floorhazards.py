@@ -397,10 +397,15 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     if a.context.get("setting") == "outdoors":
         # outdoors the ground tilts: steps are measured across their edges, not against the
         # floor plane (whose lower parts are no step but the road's slope)
-        found = [f for f in found if f.type not in ("step_up", "step_down")]
         kerbs = _kerbs(a, p, flat, inside)
+        kerb_cells = np.zeros(spec.shape, dtype=bool)
         for f in kerbs:
             claimed[f.cells[:, 0], f.cells[:, 1]] = True
+            kerb_cells[f.cells[:, 0], f.cells[:, 1]] = True
+        near_kerb = grow(kerb_cells, 3)
+        found = [f for f in found if f.type not in ("step_up", "step_down")
+                 or (not near_kerb[f.cells[:, 0], f.cells[:, 1]].any()
+                     and not _is_slope(a, f, walkable, flat, inside, p))]
         found += kerbs
     # a flight is not also a ramp: sloped planes through it are its nosings
     flights = np.zeros(spec.shape, dtype=bool)
@@ -649,6 +654,27 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
         out.append(FloorHazard("step_up" if height > 0 else "step_down", cells, height,
                                {"kerb": True}))
     return out
+
+
+def _is_slope(a: Analysis, f: FloorHazard, walkable: np.ndarray, flat: np.ndarray,
+              inside: np.ndarray, p: FloorHazardParams) -> bool:
+    """Whether a step found against the floor plane is the ground's own slope: across the
+    region's edge, the local ground on its two sides (seen within two cells) differs by less
+    than ``min_step_m`` / 2. Where the edge cannot be measured (the lower side hidden) it is
+    kept: a missed drop is the worst error there is."""
+    spec = a.grid.spec
+    h = a.full_user_points[:, 2]
+    near = inside & (np.abs(h) < 0.5)
+    n, mean, _ = cell_stats(flat[near], h[near], spec.shape[0] * spec.shape[1])
+    seen = (n >= 2).reshape(spec.shape)
+    g = mean.reshape(spec.shape)
+    mask = np.zeros(spec.shape, dtype=bool)
+    mask[f.cells[:, 0], f.cells[:, 1]] = True
+    inner = mask & ~walkable & grow(walkable, 2) & seen
+    outer = walkable & grow(mask & ~walkable, 2) & seen
+    if inner.sum() < 3 or outer.sum() < 3:
+        return False
+    return bool(abs(float(np.median(g[inner]) - np.median(g[outer]))) < p.min_step_m / 2)
 
 
 def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25) -> bool:
