@@ -21,7 +21,7 @@ from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.params import FloorHazardParams, detector_params
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
-from app.vocabulary import HazardType, is_ahead
+from app.vocabulary import HazardType
 
 
 @dataclass
@@ -694,7 +694,7 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
     Such an edge is a possible drop-off with evidence (``"edge"``, may be urgent) only when
     the floor runs up to it (``runup_cells`` dense floor cells before it) and no floor is seen
     beyond it; otherwise the floor's returns are merely sparse or missing there: unknown
-    floor (``"none"``, never urgent), given once, for the nearest such stretch ahead.
+    floor (``"none"``, never urgent).
     """
     grid = a.grid
     spec = grid.spec
@@ -731,7 +731,6 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
     zbuf = zbuffer(a)
     labels, count = components(edge, diagonal=True)
     out = []
-    unknown: tuple[float, np.ndarray] | None = None
     ang = np.arctan2(gy, gx)
     for k in range(count):
         region = labels == k
@@ -759,13 +758,9 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
             out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True,
                                                            "evidence": "edge"}))
             continue
-        # unknown floor is said only ahead, once: the nearest such stretch in front
-        near = float(dist[region].min())
-        bearing = float(np.degrees(ang[region][np.argmin(dist[region])]))
-        if is_ahead(bearing) and (unknown is None or near < unknown[0]):
-            unknown = (near, cells)
-    if unknown is not None:
-        out.append(FloorHazard("drop_off", unknown[1], 0.0,
+        # no evidence of a drop: unknown floor, never urgent (a real drop seen only as
+        # missing returns is still reported: a missed drop is the worst error there is)
+        out.append(FloorHazard("drop_off", cells, 0.0,
                                {"possible": True, "evidence": "none", "unknown_floor": True}))
     return out
 

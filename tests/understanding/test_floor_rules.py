@@ -60,9 +60,9 @@ def test_sparse_floor_returns_are_unknown_floor_never_an_urgent_drop(config):
                        source={"kind": "file", "name": "dark floor"}).model
     assert not [h for h in model["hazards"] if h["severity"] == "urgent"], model["hazards"]
     unknown = [h for h in _drops(model) if h.get("unknown_floor")]
-    assert len(unknown) == 1                      # once, the nearest stretch ahead
-    assert unknown[0]["evidence"] == "none" and abs(unknown[0]["bearing_deg"]) <= 45.0
-    assert unknown[0]["severity"] == "warning"
+    assert unknown and all(h["evidence"] == "none" for h in unknown)
+    ahead = [h for h in unknown if abs(h["bearing_deg"]) <= 45.0]
+    assert ahead and {h["severity"] for h in ahead} <= {"warning", "info"}
 
 
 @pytest.mark.parametrize("kind", ["drop_off", "stairs_down", "step_down"])
