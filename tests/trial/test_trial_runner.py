@@ -162,10 +162,12 @@ def test_the_bundled_trials_pass(tmp_path, capsys, name):
 
 
 def test_waiting_for_quiet_lets_real_time_speech_finish(tmp_path, capsys):
+    # The record backend takes as long as the words would: the scene's name and description,
+    # the scan's lines and the summary are about 21 seconds of speech before "Ready" is done.
     path = tmp_path / "t.yaml"
     path.write_text(f"name: q\nscene: {SCENE}\nspeech: record\nsteps:\n"
-                    "  - wait: {event: quiet, timeout: 20}\n  - key: d\n"
-                    "  - wait: {event: quiet, timeout: 20}\n")
+                    "  - wait: {event: quiet, timeout: 60}\n  - key: d\n"
+                    "  - wait: {event: quiet, timeout: 60}\n")
     log = tmp_path / "q.jsonl"
     code = main(["trial", str(path), "--log", str(log), "--quiet"])
     out = capsys.readouterr()
