@@ -460,7 +460,9 @@ def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
     sensor = a.context.get("full_sensor_points")
     if sensor is None:
         return on
-    structural = {w.plane for w in a.walls} | {k for k, r in enumerate(a.roles) if r == "ceiling"}
+    # every plane of a wall: parallel faces within a wall's thickness are merged into one wall
+    structural = ({k for w in a.walls for k in (w.planes or (w.plane,))}
+                  | {k for k, r in enumerate(a.roles) if r == "ceiling"})
     for k in sorted(structural):
         p = a.planes[k]
         on |= np.abs(sensor @ p.normal + p.offset) < cfg.ransac_distance_m
