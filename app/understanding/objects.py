@@ -486,15 +486,19 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
             k = parent[k]
         return k
 
+    def own(k: int) -> np.ndarray:
+        return obj[order[bounds[k]:bounds[k + 1]]]
+
     def points(r: int) -> np.ndarray:
-        return np.concatenate([obj[order[bounds[k]:bounds[k + 1]]] for k in pieces
-                               if root(k) == r])
+        return np.concatenate([own(k) for k in pieces if root(k) == r])
 
     def thin(r: int) -> bool:
-        return all(not pieces[k][1] or _rectangle(points(k)[:, :2])[2] <= p.leg_m
+        # every top piece of the group is thin on its own (a top seen edge on); a piece
+        # already joined to another has no group of its own to measure
+        return all(not pieces[k][1] or _rectangle(own(k)[:, :2])[2] <= p.leg_m
                    for k in pieces if root(k) == r)
 
-    tops = sorted((k for k in pieces if pieces[k][1]), key=lambda k: -len(points(k)))
+    tops = sorted((k for k in pieces if pieces[k][1]), key=lambda k: -len(own(k)))
     for kt in tops:
         for k in sorted(pieces, key=lambda k: -pieces[k][0]):
             rt, rk = root(kt), root(k)

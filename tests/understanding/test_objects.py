@@ -165,3 +165,16 @@ def test_a_thing_all_round_the_sensors_foot_is_its_stand(p):
 def test_a_tall_blob_larger_than_furniture_has_no_class(p):
     blob = replace(BASE, length=4.0, width=1.6, height=1.7, mid_share=0.8)
     assert ob.classify(blob, p=p)[0] == "unknown"
+
+
+@pytest.mark.parametrize("seed", [2, 13])
+def test_a_lidar_scan_of_a_furnished_room_is_analysed(config, seed):
+    """Development rooms whose table pieces were joined step by step (a piece measured after
+    it had joined another) once stopped the analysis with an error: now they are scored."""
+    from app.commands.evaluate import evaluate_scene
+    from app.sim.generate import generated_scene
+    from app.sim.profiles import get_profile
+
+    scores = evaluate_scene(f"generated-{seed}", config, get_profile("lidar64"),
+                            generated_scene(seed))
+    assert scores["objects"]["true"] > 0 and scores["objects"]["detected"] > 0
