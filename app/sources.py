@@ -56,6 +56,21 @@ class Scan:
     gravity: np.ndarray | None = None
     forward: np.ndarray | None = None
 
+    def frame(self, config: Config, gravity: np.ndarray | None = None,
+              forward: np.ndarray | None = None) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Gravity and forward to analyse this scan with: the given ones (command-line flags),
+        else the configuration's (``analysis.gravity``, ``analysis.forward``; zero means not
+        given), else the source's own (a scene or the scanner's mount), else None."""
+        out = []
+        for name, given in (("gravity", gravity), ("forward", forward)):
+            vec = given
+            if vec is None and any(getattr(config.analysis, name)):
+                vec = np.asarray(getattr(config.analysis, name), dtype=np.float64)
+            if vec is None and getattr(self, name) is not None:
+                vec = np.asarray(getattr(self, name), dtype=np.float64)
+            out.append(vec)
+        return out[0], out[1]
+
 
 class Source(Protocol):
     """One kind of source: what it accepts and how it scans."""

@@ -120,3 +120,18 @@ def test_guidedog_scenes_lists_every_name_with_its_description(user_scenes, caps
     assert {r["name"]: r["where"] for r in rows}["my_hall"] == "yours"
     assert {r["name"]: r["path"] for r in rows}["office"] == str(
         resources.bundled("scenes") / "office.yaml")
+
+
+def test_a_scans_frame_is_the_flags_then_the_configuration_then_its_own(config):
+    import dataclasses
+
+    own = Scan(np.zeros((1, 3)), None, {"kind": "file", "name": "x"}, 0.0,
+               gravity=np.array([0.0, 1.0, 0.0]), forward=np.array([0.0, 0.0, 1.0]))
+    assert [v.tolist() for v in own.frame(config)] == [[0, 1, 0], [0, 0, 1]]
+    configured = dataclasses.replace(config, analysis=dataclasses.replace(
+        config.analysis, forward=(1.0, 0.0, 0.0)))
+    gravity, forward = own.frame(configured)
+    assert gravity.tolist() == [0, 1, 0] and forward.tolist() == [1, 0, 0]
+    gravity, forward = own.frame(configured, forward=np.array([0.0, -1.0, 0.0]))
+    assert forward.tolist() == [0, -1, 0]
+    assert Scan(np.zeros((1, 3)), None, {}, 0.0).frame(config) == (None, None)

@@ -44,22 +44,6 @@ def parse_gravity(text: str | None) -> np.ndarray | None:
     return parse_vector(text, "--gravity")
 
 
-def scan_frame(args: argparse.Namespace, config: Config,
-               scan: object) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """Gravity and forward for one scan: the flags, else the configuration's
-    (``analysis.gravity``, ``analysis.forward``; zero means not given), else the source's own
-    (a scene or the scanner's mount), else None."""
-    out = []
-    for name in ("gravity", "forward"):
-        vec = parse_vector(getattr(args, name, None), f"--{name}")
-        if vec is None and any(getattr(config.analysis, name)):
-            vec = np.asarray(getattr(config.analysis, name), dtype=np.float64)
-        if vec is None and getattr(scan, name, None) is not None:
-            vec = np.asarray(getattr(scan, name), dtype=np.float64)
-        out.append(vec)
-    return out[0], out[1]
-
-
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser(
         "analyze", parents=[common], help="analyse one scan: summary, scene model, floor map",
@@ -99,7 +83,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     outputs = Outputs({"--out": args.out, "--map": args.map},
                       inputs=input_files(args, "source"))
     scan = acquire(args.source or default_source(config), config)
-    gravity, forward = scan_frame(args, config, scan)
+    gravity, forward = scan.frame(config, parse_vector(args.gravity, "--gravity"),
+                                  parse_vector(args.forward, "--forward"))
     result = understand(scan.points, config.analysis, source=scan.source, gravity=gravity,
                         forward=forward, fast=args.fast, load_ms=scan.load_ms)
     model = result.model

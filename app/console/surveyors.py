@@ -15,7 +15,7 @@ from typing import Any, Protocol
 
 from app.config import Config
 from app.console.walk import Walker
-from app.sources import acquire, resolve_path, source_kind
+from app.sources import Scan, acquire, resolve_path, source_kind
 
 Progress = Callable[[int], None]
 
@@ -108,12 +108,15 @@ class SourceSurveyor:
             cloud = self.walker.scan(seed=seed)
             points, source = cloud.points, {"kind": "scene", "name": self.name}
             load_ms = (time.perf_counter() - t0) * 1000.0
+            gravity, forward = Scan(points, None, source, load_ms).frame(self.config)
         else:
             scan = acquire(self.source, self.config, seed=seed, progress=self.on_sweep)
             points, source, load_ms = scan.points, scan.source, scan.load_ms
+            gravity, forward = scan.frame(self.config)
         if progress is not None:
             progress(len(points))
-        result = understand(points, self.config.analysis, source=source, load_ms=load_ms)
+        result = understand(points, self.config.analysis, source=source, load_ms=load_ms,
+                            gravity=gravity, forward=forward)
         return Survey(result.model, len(points), (time.perf_counter() - t0) * 1000.0)
 
 

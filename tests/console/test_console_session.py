@@ -224,3 +224,30 @@ def test_the_event_log_appends_flushed_json_lines(tmp_path: Path):
     log.close()
     log("key", key="x")  # after closing: dropped, no error
     assert len((tmp_path / "logs" / "s.jsonl").read_text().splitlines()) == 2
+
+
+def test_the_console_analyses_a_cloud_in_the_configured_frame(config, tmp_path):
+    """A depth camera's cloud (y down, z ahead) with analysis.gravity and analysis.forward set:
+    the console finds the same floor and doors at the same bearings as the scanner's frame."""
+    import dataclasses
+
+    import numpy as np
+
+    from app.cloud_io import write_cloud
+    from app.console.surveyors import SourceSurveyor
+    from tests.conftest import analysis, scan, scene_path
+
+    camera = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+    name = scene_path("corridor_doors")
+    cloud = tmp_path / "camera.npy"
+    write_cloud(cloud, scan(name).points @ camera.T)
+    cfg = dataclasses.replace(config, analysis=dataclasses.replace(
+        config.analysis, gravity=tuple(camera @ [0, 0, -1.0]),
+        forward=tuple(camera @ [1.0, 0, 0])))
+    model = SourceSurveyor(str(cloud), cfg).survey(seed=0).model
+    base = analysis(name).model
+    assert abs(model["sensor_height"] - base["sensor_height"]) < 0.02
+    assert len(model["doors"]) == len(base["doors"]) > 0
+    for a, b in zip(sorted(d["bearing_deg"] for d in model["doors"]),
+                    sorted(d["bearing_deg"] for d in base["doors"]), strict=True):
+        assert abs(a - b) < 2.0
