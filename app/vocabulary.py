@@ -121,6 +121,11 @@ two strides, the room a cane's sweep and a stop need at walking pace."""
 WARNING_WITHIN_M = 4.0
 """A dangerous hazard ahead up to this many metres away is still a warning."""
 
+URGENT_ON_THE_WAY_M = 1.0
+"""While the user walks, any hazard on their way nearer than this is urgent, whatever its kind
+(a drop already is within :data:`URGENT_WITHIN_M`): one step away, too near to go round
+without stopping (issue "walking safely": urgent within 1 metre, drops within 2)."""
+
 
 def is_ahead(bearing_deg: float) -> bool:
     """Whether a bearing (degrees, positive left, any turn) is ahead: see

@@ -9,8 +9,8 @@ stairs seen from a new place are the same stairs, and decides what to say:
   :func:`app.vocabulary.is_ahead`) is warned when first seen, again whenever a step has
   brought the user :data:`CLOSER_M` nearer to it within :data:`EVERY_STEP_M` (so at 2 metres,
   1 and a half, 1, 50 centimetres), and again when the user turns to face it;
-- it is urgent within :data:`URGENT_M`, and a drop (:data:`app.vocabulary.DROPS`) within
-  :data:`app.vocabulary.URGENT_WITHIN_M`;
+- it is urgent within :data:`app.vocabulary.URGENT_ON_THE_WAY_M`, and a drop
+  (:data:`app.vocabulary.DROPS`) within :data:`app.vocabulary.URGENT_WITHIN_M`;
 - a drop that the next step would reach is "Stop" first: :attr:`Alert.stop`;
 - a hazard the scan no longer shows (under the user, in the scanner's blind cone) is judged
   from memory, so a drop never goes quiet as it nears;
@@ -31,10 +31,8 @@ from typing import Any
 import numpy as np
 
 from app.analysis.geometry2d import points_in_polygon
-from app.vocabulary import DROPS, FAMILY, URGENT_WITHIN_M, is_ahead
+from app.vocabulary import DROPS, FAMILY, URGENT_ON_THE_WAY_M, URGENT_WITHIN_M, is_ahead
 
-URGENT_M = 1.0
-"""Any hazard on the way nearer than this is urgent."""
 EVERY_STEP_M = 2.0
 """Within this distance a hazard on the way is warned again at every step that nears it."""
 CLOSER_M = 0.2
@@ -272,7 +270,7 @@ class ApproachTracker:
     def _warning(self, t: _Tracked, item: dict[str, Any], dist: float,
                  remembered: bool = False) -> Alert:
         drop = item.get("type") in DROPS
-        urgent = (dist <= URGENT_M or (drop and dist <= URGENT_WITHIN_M)
+        urgent = (dist <= URGENT_ON_THE_WAY_M or (drop and dist <= URGENT_WITHIN_M)
                   or item.get("severity") == "urgent")
         stop = drop and dist <= self.step_m + STOP_MARGIN_M
         return Alert(item, "hazard", urgent or stop, stop, remembered)
