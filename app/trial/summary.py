@@ -16,7 +16,9 @@ For each session (a row "whole session") and each task in it (a row per task):
 - warnings heard and how far ahead of the hazard they came: ``warning`` events and their
   ``distance`` (metres);
 - collisions and falls: ``collision`` events (``kind`` ``fall`` is a fall), in walking
-  sessions (a session with any ``walk`` or ``collision``);
+  sessions (a session with any ``walk``, ``collision`` or ``refused``);
+- steps refused: ``refused`` events (a step forward the console would not take, since the
+  floor ahead was not seen), in walking sessions;
 - answers: ``answer`` events (an answer step), and how many were right (``right`` true).
 
 Speech durations are what the backend reported: with ``--speech text`` nothing is voiced and
@@ -37,7 +39,8 @@ from app.trial.logs import LogEvent, SessionLog
 CSV_COLUMNS = ("log", "session", "participant", "trial", "source", "task", "success",
                "time_s", "keys", "listening_s", "messages_spoken", "speech_interrupted",
                "warnings", "warning_distance_min_m", "warning_distances_m", "walking",
-               "collisions", "falls", "walks", "end_reason", "answers", "answers_right")
+               "collisions", "falls", "walks", "end_reason", "answers", "answers_right",
+               "refused")
 
 
 @dataclass
@@ -65,6 +68,7 @@ class Row:
     end_reason: str = ""
     answers: int = 0
     answers_right: int = 0
+    refused: int = 0
 
     @property
     def warning_distance_min_m(self) -> float | None:
@@ -124,6 +128,8 @@ def _figures(row: Row, events: list[LogEvent], lo: int, hi: int,
                 row.collisions += 1
         elif e.type == "walk":
             row.walks += 1
+        elif e.type == "refused":
+            row.refused += 1
         elif e.type == "answer":
             row.answers += 1
             row.answers_right += e.get("right") is True
@@ -159,7 +165,7 @@ def summarise(sessions: list[SessionLog]) -> list[Row]:
         ev = s.events
         start = s.start
         info = start.data if start is not None else {}
-        walking = any(e.type in ("walk", "collision") for e in ev)
+        walking = any(e.type in ("walk", "collision", "refused") for e in ev)
         end = s.end
         base: dict[str, Any] = {"log": str(s.path), "session": s.session,
                 "participant": str(info.get("participant") or ""),
@@ -227,7 +233,8 @@ def row_line(row: Row) -> str:
         warn += f" ({_metres(row.warning_distances_m)})"
     parts.append(warn)
     if row.walking:
-        parts.append(_plural(row.collisions, "collision") + ", " + _plural(row.falls, "fall"))
+        parts.append(_plural(row.collisions, "collision") + ", " + _plural(row.falls, "fall")
+                     + ", " + _plural(row.refused, "step") + " refused")
     else:
         parts.append("not walking")
     if row.answers:

@@ -31,6 +31,8 @@ KNOWN = [
     ev(2.8, "key", key="h"),
     ev(2.9, "speech_end", text="Stairs down", priority="browse", completed=False),
     ev(3.0, "walk", position=[2.0, 2.0], heading=0.0, distance=0.5),
+    ev(3.2, "refused", position=[2.0, 2.0], heading=0.0, reason="floor_unseen",
+       text="I cannot see the floor ahead"),
     ev(3.5, "warning", hazard="hazard-2", hazard_type="stairs_down", distance=1.25,
        text="Stairs down, 1 metre"),
     ev(4.0, "collision", position=[2.0, 2.0], heading=0.0, hit="bin", kind="bump"),
@@ -56,6 +58,7 @@ def test_the_figures_of_a_known_log(tmp_path):
     assert whole.warnings == 2 and whole.warning_distances_m == [2.0, 1.25]
     assert whole.warning_distance_min_m == 1.25
     assert whole.walking and whole.collisions == 1 and whole.falls == 1 and whole.walks == 1
+    assert whole.refused == 1 and task.refused == 1
     assert task.task == "reach the stairs" and task.success == "no"
     assert task.time_s == 4.0 and task.keys == 2 and task.warnings == 1
     assert task.warning_distances_m == [1.25] and task.collisions == 1 and task.falls == 1
@@ -72,9 +75,10 @@ def test_the_text_report_and_the_csv(tmp_path, capsys):
     assert lines == [
         "P01, stairs (session S1, k.jsonl): task not done in 7.5 seconds, 3 keys, 1.8 seconds "
         "listening to 2 messages, 1 interrupted, 2 warnings (2.00 and 1.25 metres ahead), "
-        "1 collision, 1 fall",
+        "1 collision, 1 fall, 1 step refused",
         "  task reach the stairs: not done in 4.0 seconds, 2 keys, 0.3 seconds listening to "
-        "1 message, 1 interrupted, 1 warning (1.25 metres ahead), 1 collision, 1 fall",
+        "1 message, 1 interrupted, 1 warning (1.25 metres ahead), 1 collision, 1 fall, "
+        "1 step refused",
     ]
     assert not any(ch in out.out for ch in "│┌─┐└┘|")  # no box drawing
     rows = list(csv.DictReader(io.StringIO(out_csv.read_text())))
@@ -82,6 +86,18 @@ def test_the_text_report_and_the_csv(tmp_path, capsys):
     assert rows[0]["keys"] == "3" and rows[0]["warning_distances_m"] == "2.00;1.25"
     assert rows[1]["success"] == "no" and rows[1]["time_s"] == "4.000"
     assert rows[0]["collisions"] == "1" and rows[0]["falls"] == "1"
+    assert rows[0]["refused"] == "1" and rows[1]["refused"] == "1"
+
+
+def test_refused_steps_alone_make_a_walking_session(tmp_path):
+    lines = [KNOWN[0], ev(1.0, "refused", position=[0.0, 0.0], heading=0.0,
+                          reason="floor_unseen", text="I cannot see the floor ahead"),
+             ev(1.5, "refused", position=[0.0, 0.0], heading=0.0, reason="floor_unseen",
+                text="I cannot see the floor ahead"),
+             ev(2.0, "session_end", reason="script done")]
+    (s,) = read_sessions(write(tmp_path / "r.jsonl", lines), lambda n: None)
+    (whole,) = summarise([s])
+    assert whole.walking and whole.refused == 2 and whole.walks == 0
 
 
 def test_a_torn_last_line_is_skipped_with_a_note(tmp_path, capsys):
