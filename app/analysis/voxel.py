@@ -4,9 +4,65 @@ from __future__ import annotations
 
 import numpy as np
 
-DENSE_CELLS_PER_POINT = 4
+DENSE_CELLS_PER_POINT = 2
 """A cloud whose bounding box holds at most this many voxels a point (a large scan of a room)
 is counted on the dense grid of that box, with no sort."""
+
+
+def voxel_keys(points: np.ndarray, size: float) -> tuple[np.ndarray, int]:
+    """The voxel of each point as one integer key, and how many keys the bounding box holds.
+
+    Voxel ``floor(p / size)`` (anchored at the origin), counted from the box's lowest corner,
+    x slowest and z fastest. Column by column (numpy's reductions along the first axis of an
+    ``(N, 3)`` array are several times slower than along a column), in floating point while
+    every value stays an exact integer (below 2**52: any room, street or field), so that only
+    the key is converted to integers; else in integers throughout. Both give the same keys.
+    """
+    inv = 1.0 / size
+    cols = []
+    for i in range(3):
+        c = points[:, i] * inv
+        np.floor(c, out=c)
+        cols.append(c)
+    lo = [float(c.min()) for c in cols]
+    hi = [float(c.max()) for c in cols]
+    dims = [int(h - m) + 1 for h, m in zip(hi, lo, strict=True)]
+    a, b = dims[1] * dims[2], dims[2]
+    reach = max(max(abs(v) for v in lo), max(abs(v) for v in hi)) + 1.0
+    if reach * (a + b + 1) * 4 < 2.0**52:
+        key = cols[0]
+        key *= a
+        cols[1] *= b
+        key += cols[1]
+        key += cols[2]
+        key -= lo[0] * a + lo[1] * b + lo[2]
+        return key.astype(np.int64), dims[0] * a
+    ints = [c.astype(np.int64) - int(m) for c, m in zip(cols, lo, strict=True)]
+    ikey = ints[0] * a
+    ikey += ints[1] * b
+    ikey += ints[2]
+    return ikey, dims[0] * a
+
+
+def stable_order(key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """``argsort(key, kind="stable")`` and the sorted keys, by one plain sort of unique values.
+
+    Each key is shifted up and its index put in the low bits, so that the values are unique
+    and sorting them is sorting by key, then by index: the stable order, several times faster
+    than a stable argsort (numpy sorts plain integers with SIMD). Keys that leave no room for
+    the index fall back to the stable argsort.
+    """
+    n = len(key)
+    bits = max(int(n - 1).bit_length(), 1)
+    if (max(cells, 1) - 1).bit_length() + bits > 63:
+        order = np.argsort(key, kind="stable")
+        return order, key[order]
+    packed = key << bits
+    packed |= np.arange(n)
+    packed.sort()
+    order = packed & ((1 << bits) - 1)
+    packed >>= bits
+    return order, packed
 
 
 def voxel_downsample(points: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
@@ -15,7 +71,9 @@ def voxel_downsample(points: np.ndarray, size: float) -> tuple[np.ndarray, np.nd
     The grid is anchored at the origin (voxel ``floor(p / size)``), so the same point always
     lands in the same voxel, and the output order is sorted by voxel key: deterministic. A
     dense cloud is counted on the grid of its bounding box in one pass, a sparse one (far
-    returns, few points) sorted by key; both give the same result, bit for bit.
+    returns, few points) sorted by key; both give the same result, bit for bit. Either way
+    each point is given its voxel's rank and the sums run over the points in their input
+    order (no gather of the points in voxel order, which costs more than the sums).
 
     Args:
         points: ``(N, 3)`` float points, metres.
@@ -27,43 +85,38 @@ def voxel_downsample(points: np.ndarray, size: float) -> tuple[np.ndarray, np.nd
     n = points.shape[0]
     if n == 0:
         return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
-    inv = 1.0 / size
-    cols = [np.floor(points[:, i] * inv).astype(np.int64) for i in range(3)]
-    lo = [c.min() for c in cols]
-    dims = [int(c.max() - m) + 1 for c, m in zip(cols, lo, strict=True)]
-    key = (cols[0] - lo[0]) * (dims[1] * dims[2]) + (cols[1] - lo[1]) * dims[2] + (cols[2] - lo[2])
-    cells = dims[0] * dims[1] * dims[2]
+    key, cells = voxel_keys(points, size)
     if cells <= DENSE_CELLS_PER_POINT * n:
-        return _dense(points, key, cells)
-    if cells < 2**31:
-        key = key.astype(np.int32)   # sorting 32-bit keys is about twice as fast
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
-    first = np.empty(n, dtype=bool)
-    first[0] = True
-    np.not_equal(sorted_key[1:], sorted_key[:-1], out=first[1:])
-    group = np.cumsum(first) - 1
-    m = int(group[-1]) + 1
-    counts = np.bincount(group, minlength=m)
-    out = np.empty((m, 3))
-    for i in range(3):
-        out[:, i] = np.bincount(group, weights=points[order, i], minlength=m)
-    out /= counts[:, None]
-    return out, counts
-
-
-def _dense(points: np.ndarray, key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`voxel_downsample` on the dense grid of ``cells`` keys: the occupied voxels in
-    increasing key order, each one's sum in the points' input order (as the stable sort)."""
-    counts = np.bincount(key, minlength=cells)
-    occupied = np.flatnonzero(counts)
-    m = len(occupied)
-    lut = np.empty(cells, dtype=np.int64)
-    lut[occupied] = np.arange(m)
-    group = lut[key]
+        group, counts = _dense(key, cells)
+    else:
+        group, counts = _sorted(key, cells)
+    m = len(counts)
     out = np.empty((m, 3))
     for i in range(3):
         out[:, i] = np.bincount(group, weights=points[:, i], minlength=m)
-    counts = counts[occupied]
     out /= counts[:, None]
     return out, counts
+
+
+def _dense(key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each point's voxel rank and the points per occupied voxel, on the dense grid of
+    ``cells`` keys."""
+    counts = np.bincount(key, minlength=cells)
+    occupied = np.flatnonzero(counts)
+    lut = np.empty(cells, dtype=np.int64)
+    lut[occupied] = np.arange(len(occupied))
+    return lut[key], counts[occupied]
+
+
+def _sorted(key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each point's voxel rank and the points per occupied voxel, by sorting the keys."""
+    n = len(key)
+    order, sorted_key = stable_order(key, cells)
+    first = np.empty(n, dtype=bool)
+    first[0] = True
+    np.not_equal(sorted_key[1:], sorted_key[:-1], out=first[1:])
+    rank = np.cumsum(first)
+    rank -= 1
+    group = np.empty(n, dtype=np.int64)
+    group[order] = rank
+    return group, np.bincount(rank, minlength=int(rank[-1]) + 1)

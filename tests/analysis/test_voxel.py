@@ -29,3 +29,30 @@ def test_each_centroid_is_the_mean_of_its_voxel() -> None:
     # voxels by key: (-1, 0, 0), (0, 0, 0), (5, 0, 0)
     assert counts.tolist() == [1, 2, 1]
     assert np.allclose(centroids, [[-0.01, 0, 0], [0.02, 0.02, 0.02], [0.51, 0, 0]])
+
+
+def _naive_keys(points: np.ndarray, size: float) -> tuple[np.ndarray, int]:
+    cols = np.floor(points / size).astype(np.int64)
+    cols -= cols.min(axis=0)
+    dims = cols.max(axis=0) + 1
+    return (cols[:, 0] * dims[1] + cols[:, 1]) * dims[2] + cols[:, 2], int(np.prod(dims))
+
+
+@pytest.mark.parametrize("scale", [8.0, 1e6])   # a room (floating point), far away (integers)
+def test_voxel_keys_are_the_integer_keys_near_and_far(scale: float) -> None:
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-1.0, 1.0, (5000, 3)) * [scale, scale / 2, 3.0]
+    key, cells = voxel.voxel_keys(points, 0.04)
+    want, want_cells = _naive_keys(points, 0.04)
+    assert cells == want_cells and np.array_equal(key, want)
+    assert key.min() >= 0 and key.max() < cells
+
+
+@pytest.mark.parametrize("cells", [1000, 2**62])   # packed with the index, or argsort
+def test_stable_order_is_the_stable_argsort(cells: int) -> None:
+    rng = np.random.default_rng(6)
+    key = rng.integers(0, min(cells, 50), 3000)     # many equal keys: the ties decide
+    key[::11] = cells - 1
+    order, sorted_key = voxel.stable_order(key, cells)
+    assert np.array_equal(order, np.argsort(key, kind="stable"))
+    assert np.array_equal(sorted_key, np.sort(key))
