@@ -116,6 +116,20 @@ analysis:
   grid_radius_m: 10.0
   # A cell is an obstacle when at least this many points lie in it.
   min_obstacle_points: 2
+  # A vertical plane shorter than this along the floor (metres) is no wall ...
+  wall_min_length_m: 0.8
+  # ... nor one whose returns stay below this height (metres) where no ceiling was found ...
+  wall_min_top_m: 2.0
+  # ... or, under a ceiling, more than this below it (metres).
+  wall_ceiling_gap_m: 0.35
+  # A gap along a wall's line wider than this (metres) starts another wall.
+  wall_split_gap_m: 1.5
+  # Vertical planes this parallel (degrees) ...
+  wall_merge_angle_deg: 5.0
+  # ... and this close across (metres, a wall's thickness) are faces of one wall.
+  wall_merge_thickness_m: 0.3
+  # The merged wall's line is refit on the returns this close to it (metres).
+  wall_face_m: 0.06
   # Seed of RANSAC and of the simulator's noise: the same input gives the same model.
   seed: 0
   # Threads for Open3D (0: all cores).

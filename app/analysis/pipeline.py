@@ -141,7 +141,7 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         ceiling_h = (floor.offset - planes[ceiling].oriented(floor.normal).offset
                      if ceiling is not None else None)
         analysis.walls = wall_segments(analysis.user_points, [planes[k].inliers for k in vertical],
-                                       vertical, ceiling_h)
+                                       vertical, ceiling_h, cfg)
         t = lap("walls", t)
         for detector in detectors:
             detector(analysis, cfg)

@@ -8,16 +8,8 @@ from itertools import pairwise
 import numpy as np
 
 from app.analysis.geometry2d import nearest_on_segment, placed
+from app.config import AnalysisConfig
 from app.vocabulary import WallItem
-
-MIN_WALL_LENGTH_M = 0.8      # a vertical plane shorter than this along the floor is no wall
-MIN_WALL_TOP_M = 2.0         # ... nor one whose points stay below this height (outdoors)
-CEILING_GAP_M = 0.35         # indoors a wall reaches within this of the ceiling
-SPLIT_GAP_M = 1.5            # a gap along a wall line wider than this starts a new wall
-BIN_M = 0.1
-MERGE_ANGLE_DEG = 5.0        # vertical planes this parallel ...
-MERGE_THICKNESS_M = 0.3      # ... and this close across (a wall's thickness) are one wall
-FACE_M = 0.06                # the merged wall's line is refit on the returns this close to it
 
 
 @dataclass(frozen=True)
@@ -44,11 +36,11 @@ class WallSegment:
         return self.normal * -self.offset + self.direction * self.s1
 
 
-def _runs(s: np.ndarray) -> list[tuple[float, float, np.ndarray]]:
-    """Split positions along a line into runs separated by gaps wider than SPLIT_GAP_M."""
+def _runs(s: np.ndarray, split_gap_m: float) -> list[tuple[float, float, np.ndarray]]:
+    """Split positions along a line into runs separated by gaps wider than ``split_gap_m``."""
     order = np.argsort(s)
     ss = s[order]
-    gaps = np.flatnonzero(np.diff(ss) > SPLIT_GAP_M)
+    gaps = np.flatnonzero(np.diff(ss) > split_gap_m)
     bounds = np.concatenate([[0], gaps + 1, [len(ss)]])
     return [(float(ss[a]), float(ss[b - 1]), order[a:b]) for a, b in pairwise(bounds)]
 
@@ -66,37 +58,41 @@ def _line(xy: np.ndarray) -> tuple[np.ndarray, float]:
     return normal, offset
 
 
-def merge_parallel(lines: list[tuple[np.ndarray, float, float, float]]) -> list[int]:
+def merge_parallel(lines: list[tuple[np.ndarray, float, float, float]],
+                   cfg: AnalysisConfig) -> list[int]:
     """Which group each vertical plane belongs to: planes nearly parallel
-    (``MERGE_ANGLE_DEG``), within a wall's thickness of each other across
-    (``MERGE_THICKNESS_M``) and overlapping, or less than ``SPLIT_GAP_M`` apart, along it are
-    faces of one physical wall.
+    (``cfg.wall_merge_angle_deg``), within a wall's thickness of each other across
+    (``cfg.wall_merge_thickness_m``) and overlapping, or less than ``cfg.wall_split_gap_m``
+    apart, along it are faces of one physical wall.
 
     Args:
         lines: per plane its normal, offset and extent ``s0, s1`` along its direction.
+        cfg: the analysis settings (the ``wall_*`` thresholds).
 
     Returns:
         A group number per plane (the first plane of a group gives its number).
     """
     group = list(range(len(lines)))
-    cos_max = np.cos(np.radians(MERGE_ANGLE_DEG))
+    cos_max = np.cos(np.radians(cfg.wall_merge_angle_deg))
+    gap = cfg.wall_split_gap_m
     for j, (nj, oj, _, _) in enumerate(lines):
         dj = np.array([-nj[1], nj[0]])
         for i in range(j):
             ni, oi, s0, s1 = lines[i]
-            if float(ni @ nj) < cos_max or abs(oi - oj) > MERGE_THICKNESS_M:
+            if float(ni @ nj) < cos_max or abs(oi - oj) > cfg.wall_merge_thickness_m:
                 continue
             # plane j's extent measured along plane i's direction
             di = np.array([-ni[1], ni[0]])
             ends = sorted(float((s * dj - oj * nj) @ di) for s in lines[j][2:])
-            if ends[0] <= s1 + SPLIT_GAP_M and ends[1] >= s0 - SPLIT_GAP_M:
+            if ends[0] <= s1 + gap and ends[1] >= s0 - gap:
                 group[j] = group[i]
                 break
     return group
 
 
 def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
-                  plane_ids: list[int], ceiling: float | None = None) -> list[WallSegment]:
+                  plane_ids: list[int], ceiling: float | None,
+                  cfg: AnalysisConfig) -> list[WallSegment]:
     """Turn vertical planes into wall segments, nearest first: one per physical wall.
 
     Parallel planes within a wall's thickness are one wall (RANSAC splits a slightly bent or
@@ -107,14 +103,15 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
         user_points: the downsampled cloud in the user frame.
         plane_inliers: the inlier indices of each vertical plane.
         plane_ids: the index of each of those planes among all planes.
-        ceiling: the ceiling's height above the floor, when one was found.
+        ceiling: the ceiling's height above the floor, when one was found (None: none).
+        cfg: the analysis settings (the ``wall_*`` thresholds).
 
     Returns:
-        Wall segments at least MIN_WALL_LENGTH_M long that reach up to the ceiling (within
-        CEILING_GAP_M), or to MIN_WALL_TOP_M outdoors: a cupboard's front or an open door's
-        leaf is not a wall.
+        Wall segments at least ``cfg.wall_min_length_m`` long that reach up to the ceiling
+        (within ``cfg.wall_ceiling_gap_m``), or to ``cfg.wall_min_top_m`` without one: a
+        cupboard's front or an open door's leaf is not a wall.
     """
-    min_top = MIN_WALL_TOP_M if ceiling is None else ceiling - CEILING_GAP_M
+    min_top = cfg.wall_min_top_m if ceiling is None else ceiling - cfg.wall_ceiling_gap_m
     lines = []
     tall = []
     for idx in plane_inliers:
@@ -125,7 +122,7 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
         tall.append(float(np.percentile(user_points[idx, 2], 99)) >= min_top)
     # only wall-high planes are merged: a shelf's front before a wall stays an object
     group = [g if tall[k] and tall[g] else k
-             for k, g in enumerate(merge_parallel(lines))]
+             for k, g in enumerate(merge_parallel(lines, cfg))]
     walls = []
     for g in sorted(set(group)):
         members = sorted((k for k in range(len(group)) if group[k] == g),
@@ -135,13 +132,13 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
         normal, offset = lines[members[0]][:2]
         if len(members) > 1:                # refit on the pooled main face
             normal, offset = _line(pts[:, :2])
-            face = np.abs(pts[:, :2] @ normal + offset) < FACE_M
+            face = np.abs(pts[:, :2] @ normal + offset) < cfg.wall_face_m
             if face.sum() >= 3:
                 normal, offset = _line(pts[face, :2])
         direction = np.array([-normal[1], normal[0]])
         s = pts[:, :2] @ direction
-        for s0, s1, run in _runs(s):
-            if s1 - s0 < MIN_WALL_LENGTH_M:
+        for s0, s1, run in _runs(s, cfg.wall_split_gap_m):
+            if s1 - s0 < cfg.wall_min_length_m:
                 continue
             top = float(np.percentile(pts[run, 2], 99))
             if top < min_top:

@@ -1,59 +1,15 @@
-"""Walls once and doors only on evidence: the rules of ``walls.py`` and ``openings.py``."""
+"""Doors and windows only on evidence: the rules of ``openings.py`` (walls: tests/analysis)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from app.analysis.walls import WallSegment, merge_parallel, wall_segments
+from app.analysis.walls import WallSegment
 from app.understanding import openings
 from app.understanding.params import detector_params
 from tests.understanding.test_understanding import model_of
 
 DOOR = {"type": "door", "wall": 1, "at": 3.0, "width": 0.9, "state": "open", "swing": "out"}
-
-
-def _strip(x: float, y0: float, y1: float, n: int = 400, top: float = 2.6,
-           tilt: float = 0.0) -> np.ndarray:
-    """Returns on a vertical strip at ``x`` (leaning by ``tilt`` metres per metre of y)."""
-    rng = np.random.default_rng(3)
-    y = rng.uniform(y0, y1, n)
-    z = rng.uniform(0.0, top, n)
-    return np.column_stack([x + tilt * y, y, z])
-
-
-def test_two_planes_of_one_wall_are_one_wall():
-    # two RANSAC strips of one bent wall, 3 cm apart and crossing: one wall, refit between
-    pts = np.vstack([_strip(-2.6, -1.5, 3.0, tilt=0.01), _strip(-2.6, -1.4, 3.1, tilt=-0.01)])
-    idx = [np.arange(400), np.arange(400, 800)]
-    walls = wall_segments(pts, idx, [3, 7], ceiling=2.7)
-    assert len(walls) == 1
-    w = walls[0]
-    assert set(w.planes) == {3, 7} and w.plane in (3, 7)
-    assert abs(w.offset - 2.6) < 0.03 and w.s1 - w.s0 > 4.3
-
-
-def test_parallel_walls_a_room_apart_stay_two():
-    pts = np.vstack([_strip(-2.6, -1.5, 3.0), _strip(2.6, -1.5, 3.0)])
-    walls = wall_segments(pts, [np.arange(400), np.arange(400, 800)], [0, 1], ceiling=2.7)
-    assert len(walls) == 2
-
-
-def test_merge_needs_parallel_close_and_overlapping():
-    n = np.array([1.0, 0.0])
-    ang = np.radians(20)
-    tilted = np.array([np.cos(ang), np.sin(ang)])
-    lines = [(n, 2.6, -1.0, 3.0),       # a wall
-             (n, 2.55, -0.5, 2.0),      # its second face: same wall
-             (n, 2.0, -1.0, 3.0),       # 0.6 m in front: another surface
-             (tilted, 2.6, -1.0, 3.0),  # 20 degrees off: another wall
-             (n, 2.6, 8.0, 9.0)]        # on the same line, 5 m further on: another wall
-    assert merge_parallel(lines) == [0, 0, 2, 3, 4]
-
-
-def test_a_shelf_front_before_a_wall_is_not_merged_into_it():
-    pts = np.vstack([_strip(-2.6, -1.5, 3.0), _strip(-2.45, 0.0, 1.0, n=200, top=1.8)])
-    walls = wall_segments(pts, [np.arange(400), np.arange(400, 600)], [0, 1], ceiling=2.7)
-    assert [w.planes for w in walls] == [(0,)]
 
 
 def test_the_face_is_followed_where_a_real_wall_bends(config):

@@ -1,0 +1,74 @@
+"""One wall per physical wall: the rules of ``walls.py`` (thresholds from ``analysis.wall_*``)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from app.analysis.walls import merge_parallel, wall_segments
+
+
+def _strip(x: float, y0: float, y1: float, n: int = 400, top: float = 2.6,
+           tilt: float = 0.0) -> np.ndarray:
+    """Returns on a vertical strip at ``x`` (leaning by ``tilt`` metres per metre of y)."""
+    rng = np.random.default_rng(3)
+    y = rng.uniform(y0, y1, n)
+    z = rng.uniform(0.0, top, n)
+    return np.column_stack([x + tilt * y, y, z])
+
+
+def test_two_planes_of_one_wall_are_one_wall(config):
+    # two RANSAC strips of one bent wall, 3 cm apart and crossing: one wall, refit between
+    pts = np.vstack([_strip(-2.6, -1.5, 3.0, tilt=0.01), _strip(-2.6, -1.4, 3.1, tilt=-0.01)])
+    idx = [np.arange(400), np.arange(400, 800)]
+    walls = wall_segments(pts, idx, [3, 7], 2.7, config.analysis)
+    assert len(walls) == 1
+    w = walls[0]
+    assert set(w.planes) == {3, 7} and w.plane in (3, 7)
+    assert abs(w.offset - 2.6) < 0.03 and w.s1 - w.s0 > 4.3
+
+
+def test_parallel_walls_a_room_apart_stay_two(config):
+    pts = np.vstack([_strip(-2.6, -1.5, 3.0), _strip(2.6, -1.5, 3.0)])
+    walls = wall_segments(pts, [np.arange(400), np.arange(400, 800)], [0, 1], 2.7,
+                          config.analysis)
+    assert len(walls) == 2
+
+
+def test_merge_needs_parallel_close_and_overlapping(config):
+    n = np.array([1.0, 0.0])
+    ang = np.radians(20)
+    tilted = np.array([np.cos(ang), np.sin(ang)])
+    lines = [(n, 2.6, -1.0, 3.0),       # a wall
+             (n, 2.55, -0.5, 2.0),      # its second face: same wall
+             (n, 2.0, -1.0, 3.0),       # 0.6 m in front: another surface
+             (tilted, 2.6, -1.0, 3.0),  # 20 degrees off: another wall
+             (n, 2.6, 8.0, 9.0)]        # on the same line, 5 m further on: another wall
+    assert merge_parallel(lines, config.analysis) == [0, 0, 2, 3, 4]
+
+
+def test_the_merge_thresholds_are_the_configured_ones(config):
+    n = np.array([1.0, 0.0])
+    ang = np.radians(8)
+    lines = [(n, 2.6, -1.0, 3.0), (n, 2.2, -1.0, 3.0),
+             (np.array([np.cos(ang), np.sin(ang)]), 2.6, -1.0, 3.0)]
+    assert merge_parallel(lines, config.analysis) == [0, 1, 2]     # 0.4 m, 8 degrees apart
+    wide = dataclasses.replace(config.analysis, wall_merge_thickness_m=0.5,
+                               wall_merge_angle_deg=10.0)
+    assert merge_parallel(lines, wide) == [0, 0, 0]
+
+
+def test_a_shelf_front_before_a_wall_is_not_merged_into_it(config):
+    pts = np.vstack([_strip(-2.6, -1.5, 3.0), _strip(-2.45, 0.0, 1.0, n=200, top=1.8)])
+    walls = wall_segments(pts, [np.arange(400), np.arange(400, 600)], [0, 1], 2.7,
+                          config.analysis)
+    assert [w.planes for w in walls] == [(0,)]
+
+
+def test_a_gap_wider_than_the_split_gap_makes_two_walls(config):
+    pts = np.vstack([_strip(-2.6, -3.0, -1.0), _strip(-2.6, 1.0, 3.0)])
+    idx = [np.arange(800)]
+    assert len(wall_segments(pts, idx, [0], 2.7, config.analysis)) == 2     # a 2 m gap
+    wide = dataclasses.replace(config.analysis, wall_split_gap_m=2.5)
+    assert len(wall_segments(pts, idx, [0], 2.7, wide)) == 1
