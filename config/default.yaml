@@ -238,6 +238,8 @@ analysis:
     objects:
       # Returns this near the sensor's foot (metres) are its stand and the user's feet.
       stand_radius_m: 0.35
+      # Objects are looked for this close (metres): the UTM-30LX's range, beyond the map.
+      range_m: 30.0
       # An object lower than this (metres, knee height) is a low obstacle.
       low_obstacle_m: 0.45
       # An object whose underside is this high (metres, chest height) ...

@@ -23,7 +23,7 @@ from app.analysis.geometry2d import nearest_in_polygon, placed, point_in_polygon
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
 from app.understanding.params import ObjectParams, detector_params
-from app.understanding.regions import components, grow, zbuffer
+from app.understanding.regions import grow, zbuffer
 from app.vocabulary import ObjectClass
 
 CELL_M = 0.05
@@ -61,6 +61,25 @@ class Shape:
     mid_cover: float = 0.0
 
 
+def _pct(x: np.ndarray, qs: list[float]) -> np.ndarray:
+    """The ``qs`` percentiles of ``x`` (along its first axis), as ``np.percentile``'s linear
+    method gives them, without its overhead (it is called for every object, many times)."""
+    xs = np.sort(x, axis=0)
+    pos = np.asarray(qs, dtype=np.float64) / 100.0 * (len(xs) - 1)
+    lo = np.floor(pos).astype(np.int64)
+    hi = np.minimum(lo + 1, len(xs) - 1)
+    t = (pos - lo).reshape((-1,) + (1,) * (xs.ndim - 1))
+    a, b = xs[lo], xs[hi]
+    d = b - a
+    return np.where(t >= 0.5, b - d * (1 - t), a + d * t)
+
+
+def _spread(q: np.ndarray) -> float:
+    """The larger of the 5-to-95 percentile spreads of ``(N, 2)`` floor positions."""
+    p5, p95 = _pct(q, [5, 95])
+    return float(np.max(p95 - p5))
+
+
 def _axes(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The footprint's mean, its principal axis, and each return's position along that axis
     and across it."""
@@ -71,11 +90,16 @@ def _axes(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
     return c, axis, rel @ axis, rel @ np.array([-axis[1], axis[0]])
 
 
-def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
-    """Centre, length, width and yaw (degrees) of a footprint, by its principal axes."""
-    c, axis, u, v = _axes(xy)
-    lo_u, hi_u = np.percentile(u, [1, 99])
-    lo_v, hi_v = np.percentile(v, [1, 99])
+Axes = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _rectangle(xy: np.ndarray, axes: Axes | None = None) -> tuple[np.ndarray, float, float,
+                                                                  float]:
+    """Centre, length, width and yaw (degrees) of a footprint, by its principal axes
+    (``axes``: :func:`_axes` of ``xy`` when already known)."""
+    c, axis, u, v = axes if axes is not None else _axes(xy)
+    lo_u, hi_u = _pct(u, [1, 99])
+    lo_v, hi_v = _pct(v, [1, 99])
     centre = c + axis * (lo_u + hi_u) / 2 + np.array([-axis[1], axis[0]]) * (lo_v + hi_v) / 2
     length, width = float(hi_u - lo_u), float(hi_v - lo_v)
     yaw = float(np.degrees(np.arctan2(axis[1], axis[0])))
@@ -83,26 +107,27 @@ def _rectangle(xy: np.ndarray) -> tuple[np.ndarray, float, float, float]:
 
 
 def _tall_spans(pts: np.ndarray, length: float, width: float,
-                tall_m: float) -> tuple[float, float]:
+                tall_m: float, axes: Axes | None = None) -> tuple[float, float]:
     """How much of the length and of the width the returns above ``tall_m`` span."""
     tall = pts[:, 2] > tall_m
     if tall.sum() < 5 or tall.all():
         return 0.0, 0.0
-    _, _, u, v = _axes(pts[:, :2])
+    _, _, u, v = axes if axes is not None else _axes(pts[:, :2])
     if float(np.ptp(u)) < float(np.ptp(v)):
         u, v = v, u
-    su = float(np.subtract(*np.percentile(u[tall], [95, 5])))
-    sv = float(np.subtract(*np.percentile(v[tall], [95, 5])))
+    su = float(np.subtract(*_pct(u[tall], [95, 5])))
+    sv = float(np.subtract(*_pct(v[tall], [95, 5])))
     return su / max(length, 0.05), sv / max(width, 0.05)
 
 
 def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape:
     """The classifier's view of one object's returns (user frame, z above the floor);
     ``legs``: they are a top joined to its legs; ``tall_m``: above it, a headboard or a back."""
-    centre, length, width, yaw = _rectangle(pts[:, :2])
-    along, across = _tall_spans(pts, length, width, tall_m)
+    axes = _axes(pts[:, :2])
+    centre, length, width, yaw = _rectangle(pts[:, :2], axes)
+    along, across = _tall_spans(pts, length, width, tall_m, axes)
     z = pts[:, 2]
-    height = float(np.percentile(z, 98))
+    height = float(_pct(z, [98])[0])
     hist = np.bincount(np.clip((z / 0.05).astype(int), 0, 60), minlength=61)
     share = hist / max(hist.sum(), 1)
     peaks = np.flatnonzero((share > 0.06) & (share >= np.roll(share, 1))
@@ -117,20 +142,20 @@ def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape
                  head_ratio=_head_ratio(pts, height),
                  centre=(float(centre[0]), float(centre[1])), yaw=yaw,
                  bottom=float(np.sort(z)[min(2, len(z) - 1)]), tall_along=along,
-                 tall_across=across, legs=legs, mid_cover=_mid_cover(pts, height))
+                 tall_across=across, legs=legs, mid_cover=_mid_cover(pts, height, axes))
 
 
-def _mid_cover(pts: np.ndarray, height: float) -> float:
+def _mid_cover(pts: np.ndarray, height: float, axes: Axes | None = None) -> float:
     """How much of the footprint's length (or width, whichever more) the returns between its
     foot and its top cover, in 5-centimetre bins: a solid side covers it all, legs little."""
-    _, _, u, v = _axes(pts[:, :2])
+    _, _, u, v = axes if axes is not None else _axes(pts[:, :2])
     mid = (pts[:, 2] > 0.15) & (pts[:, 2] < height - 0.1)
     if mid.sum() < 3:
         return 0.0
     best = 0.0
     for x in (u, v):
-        lo = float(np.percentile(x, 2))
-        n = max(1, int((float(np.percentile(x, 98)) - lo) / CELL_M) + 1)
+        lo, hi = (float(e) for e in _pct(x, [2, 98]))
+        n = max(1, int((hi - lo) / CELL_M) + 1)
         bins = np.unique(np.clip(((x[mid] - lo) / CELL_M).astype(int), 0, n - 1))
         best = max(best, len(bins) / n)
     return best
@@ -142,7 +167,7 @@ def _head_ratio(pts: np.ndarray, height: float) -> float:
         q = pts[sel, :2]
         if len(q) < 3:
             return 0.0
-        return float(np.max(np.percentile(q, 95, axis=0) - np.percentile(q, 5, axis=0)))
+        return _spread(q)
     z = pts[:, 2]
     body = width((z > height - 0.6) & (z < height - 0.25))
     return width(z > height - 0.2) / body if body > 0 else 1.0
@@ -153,7 +178,7 @@ def _mid_width(pts: np.ndarray) -> float:
     mid = pts[(pts[:, 2] > 0.3) & (pts[:, 2] < 1.1), :2]
     if len(mid) < 3:
         return 0.0
-    return float(np.max(np.percentile(mid, 95, axis=0) - np.percentile(mid, 5, axis=0)))
+    return _spread(mid)
 
 
 def _hollow(xy: np.ndarray) -> bool:
@@ -161,7 +186,7 @@ def _hollow(xy: np.ndarray) -> bool:
     rel = xy - xy.mean(axis=0)
     _, vecs = np.linalg.eigh(rel.T @ rel)
     v = rel @ vecs[:, 0]
-    lo, hi = np.percentile(v, [2, 98])
+    lo, hi = _pct(v, [2, 98])
     if hi - lo < 0.2:
         return False
     t = (v - lo) / (hi - lo)
@@ -245,57 +270,20 @@ def classify(s: Shape, planar: bool = False,
 def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     """Add ``objects`` to the model, and low obstacles and overhangs to the hazards' inputs."""
     p = detector_params(cfg).objects
-    pts = a.user_points
-    # structure: the floor, the ceiling and the planes that became walls (a cupboard's front
-    # is a vertical plane too, but no wall)
-    roles = np.array(a.roles + ["none"], dtype=object)
-    wall_planes = {k for w in a.walls for k in (w.planes or (w.plane,))}
-    for k, r in enumerate(a.roles):
-        if r == "wall" and k not in wall_planes:
-            roles[k] = "other"
-    role = roles[a.plane_of]                      # -1 indexes "none"
-    keep = (role != "floor") & (role != "ceiling") & (role != "wall") \
-        & (pts[:, 2] > cfg.obstacle_min_height_m) & (pts[:, 2] <= cfg.z_max_m + 0.3)
-    foot = np.hypot(pts[:, 0], pts[:, 1])
-    keep &= foot <= cfg.grid_radius_m
-    # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
-    keep &= ~((foot < p.stand_radius_m) & (pts[:, 2] < a.floor.offset + 0.1))
-    for w in a.walls:                               # a wall's own clutter: frames, leaves
-        d = pts[:, :2] @ w.normal + w.offset
-        s = pts[:, :2] @ w.direction
-        keep &= ~((np.abs(d) < WALL_CLEAR_M) & (s > w.s0 - 0.1) & (s < w.s1 + 0.1))
-        keep &= ~((d < -WALL_CLEAR_M) & (s > w.s0) & (s < w.s1))     # beyond the wall
-    top = a.context.get("raised_top")
-    if top is not None and np.isfinite(top).any():
-        # stairs and platforms are structure up to their top (their risers included), not
-        # what stands on them
-        known = np.isfinite(top)
-        grown = grow(known, 2)
-        filled = np.where(known, top, 0.0)
-        for _ in range(2):
-            nb = np.maximum.reduce([np.roll(filled, sh, ax) for ax in (0, 1) for sh in (1, -1)])
-            filled = np.where(grown & (filled == 0), nb, filled)
-        flat, inside = a.grid.spec.cells(pts[:, :2])
-        cell = np.where(inside, flat, 0)
-        keep &= ~(inside & grown.ravel()[cell] & (pts[:, 2] <= filled.ravel()[cell] + 0.15))
-    obj = pts[keep]
-    obj_plane = a.plane_of[keep]
+    obj, obj_plane = _object_returns(a, cfg, p)
     items: list[dict[str, Any]] = []
     hazards: list[tuple] = []
     if len(obj) >= MIN_POINTS:
-        lo = obj[:, :2].min(axis=0)
-        ij = np.floor((obj[:, :2] - lo) / CELL_M).astype(np.int64)
-        dims = tuple(ij.max(axis=0) + 1)
-        occ = np.zeros(dims, dtype=bool)
-        occ[ij[:, 0], ij[:, 1]] = True
-        labels, count = components(occ, diagonal=True)
-        labels = _merge_clusters(labels, count, ij, obj[:, 2])
-        count = int(labels.max()) + 1 if labels.size and labels.max() >= 0 else 0
-        labels, tables = _join_tables(labels, count, ij, obj, p)
-        count = int(labels.max()) + 1 if labels.size and labels.max() >= 0 else 0
-        point_label = labels[ij[:, 0], ij[:, 1]]
-        order = np.argsort(point_label, kind="stable")
-        bounds = np.searchsorted(point_label[order], np.arange(count + 1))
+        cells = _Cells(obj[:, :2])
+        edges = cells.pairs([(0, 1), (1, 0), (1, 1), (1, -1)])       # 8-connected
+        cell_lab, count = _dense(_union(len(cells.rc), *edges))
+        cell_lab, count = _merge_clusters(cells, cell_lab, count, obj[:, 2])
+        lab = cell_lab[cells.of_point]
+        remap, tables = _join_tables(lab, count, obj, p)
+        lab = remap[lab]
+        count = int(remap.max()) + 1 if len(remap) else 0
+        order = np.argsort(lab, kind="stable")
+        bounds = np.searchsorted(lab[order], np.arange(count + 1))
         for k in range(count):
             sel = order[bounds[k]:bounds[k + 1]]
             members = obj[sel]
@@ -323,64 +311,164 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
 MERGE_GAP_CELLS = 2          # clusters this close (10 cm; 25 cm when tall) ...
 MERGE_HEIGHT_M = 0.1         # ... and this alike in height are one object (a shadow split it);
                              # clusters 5 cm apart always are
+TALL_GAP_CELLS = 5           # tall clusters (a metre and more) this close, alike, are one
 
 
-def _pairs_within(labels: np.ndarray, k: int) -> np.ndarray:
-    """Pairs of cluster labels ``(i, j)``, ``i < j``, whose cells come within ``k`` cells."""
-    occupied = np.argwhere(labels >= 0)
-    if len(occupied) == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    (r0, c0), (r1, c1) = occupied.min(axis=0), occupied.max(axis=0) + 1
-    labels = labels[r0:r1, c0:c1]                   # only where there are clusters
-    rows, cols = labels.shape
-    pad = np.pad(labels, k, constant_values=-1)
-    found = []
-    for dr in range(-k, k + 1):
-        for dc in range(0, k + 1):
-            if dc == 0 and dr <= 0:
-                continue
-            other = pad[k + dr:k + dr + rows, k + dc:k + dc + cols]
-            sel = (labels >= 0) & (other >= 0) & (labels != other)
-            if sel.any():
-                a, b = labels[sel], other[sel]
-                found.append(np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1))
-    if not found:
-        return np.zeros((0, 2), dtype=np.int64)
-    return np.unique(np.concatenate(found), axis=0)
+def _merge_clusters(cells: _Cells, cell_lab: np.ndarray, count: int,
+                    z: np.ndarray) -> tuple[np.ndarray, int]:
+    """Join clusters split by a shadow: nearly touching, with the same height.
 
-
-def _merge_clusters(labels: np.ndarray, count: int, ij: np.ndarray,
-                    z: np.ndarray) -> np.ndarray:
-    """Join clusters split by a shadow: nearly touching, with the same height."""
+    Returns:
+        The new label of each cell, and the number of labels.
+    """
     if count < 2:
-        return labels
-    lab = labels[ij[:, 0], ij[:, 1]]
-    order = np.argsort(lab, kind="stable")
-    bounds = np.searchsorted(lab[order], np.arange(count + 1))
-    heights = np.array([np.percentile(z[order[bounds[k]:bounds[k + 1]]], 98)
-                        if bounds[k + 1] > bounds[k] else 0.0 for k in range(count)])
-    parent = np.arange(count)
+        return cell_lab, count
+    heights = _group_top(z, cell_lab[cells.of_point], count)
 
-    def root(k: int) -> int:
-        while parent[k] != k:
-            k = parent[k]
-        return k
-
-    def join(pairs: np.ndarray, need_alike: bool, need_tall: bool) -> None:
-        for i, j in pairs:
-            alike = abs(heights[i] - heights[j]) <= MERGE_HEIGHT_M
-            tall = min(heights[i], heights[j]) >= 1.0
-            if (alike or not need_alike) and (tall or not need_tall):
-                parent[root(j)] = root(i)
+    def cluster_pairs(offsets: list[tuple[int, int]],
+                      sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        a, b = cells.pairs(offsets, sel)
+        la, lb = cell_lab[a], cell_lab[b]
+        differ = la != lb
+        key = np.unique(np.minimum(la, lb)[differ] * count + np.maximum(la, lb)[differ])
+        return key // count, key % count
 
     # cells of different clusters k apart leave k - 1 empty cells between them
-    join(_pairs_within(labels, 2), need_alike=False, need_tall=False)
-    join(_pairs_within(labels, MERGE_GAP_CELLS + 1), need_alike=True, need_tall=False)
-    tall_labels = np.where(np.isin(labels, np.flatnonzero(heights >= 1.0)), labels, -1)
-    join(_pairs_within(tall_labels, 6), need_alike=True, need_tall=True)
-    roots = np.array([root(k) for k in range(count)])
-    _, dense = np.unique(roots, return_inverse=True)
-    return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1)
+    near = _half_offsets(2)
+    ring = [o for o in _half_offsets(MERGE_GAP_CELLS + 1) if o not in near]
+    i2, j2 = cluster_pairs(near)
+    i3, j3 = cluster_pairs(ring)
+    alike3 = np.abs(heights[i3] - heights[j3]) <= MERGE_HEIGHT_M
+    tall = heights >= 1.0
+    it, jt = cluster_pairs(_half_offsets(TALL_GAP_CELLS + 1), tall[cell_lab])
+    alike_t = np.abs(heights[it] - heights[jt]) <= MERGE_HEIGHT_M
+    a = np.concatenate([i2, i3[alike3], it[alike_t]])
+    b = np.concatenate([j2, j3[alike3], jt[alike_t]])
+    roots = _union(count, a, b)
+    dense, n = _dense(roots)
+    return dense[cell_lab], n
+
+
+def _object_returns(a: Analysis, cfg: AnalysisConfig,
+                    p: ObjectParams) -> tuple[np.ndarray, np.ndarray]:
+    """The returns that may be objects, and the plane of each (-1: none): above the floor
+    and below ``z_max_m``, within ``range_m``, on no floor, ceiling or wall plane, not a wall's
+    own clutter, not the sensor's stand or the user's feet, not a stair or a platform."""
+    pts = a.user_points
+    # structure: the floor, the ceiling and the planes that became walls (a cupboard's front
+    # is a vertical plane too, but no wall)
+    roles = np.array(a.roles + ["none"], dtype=object)
+    wall_planes = {k for w in a.walls for k in (w.planes or (w.plane,))}
+    for k, r in enumerate(a.roles):
+        if r == "wall" and k not in wall_planes:
+            roles[k] = "other"
+    structure = np.isin(roles, ["floor", "ceiling", "wall"])
+    z = pts[:, 2]
+    foot2 = pts[:, 0] ** 2 + pts[:, 1] ** 2
+    keep = ~structure[a.plane_of] & (z > cfg.obstacle_min_height_m) \
+        & (z <= cfg.z_max_m + 0.3) & (foot2 <= p.range_m ** 2)
+    # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
+    keep &= ~((foot2 < p.stand_radius_m ** 2) & (z < a.floor.offset + 0.1))
+    idx = np.flatnonzero(keep)                 # the rest is tested on these only
+    q = pts[idx]
+    ok = np.ones(len(idx), dtype=bool)
+    for w in a.walls:                               # a wall's own clutter: frames, leaves
+        d = q[:, :2] @ w.normal + w.offset
+        s = q[:, :2] @ w.direction
+        ok &= ~((np.abs(d) < WALL_CLEAR_M) & (s > w.s0 - 0.1) & (s < w.s1 + 0.1))
+        ok &= ~((d < -WALL_CLEAR_M) & (s > w.s0) & (s < w.s1))       # beyond the wall
+    top = a.context.get("raised_top")
+    if top is not None and np.isfinite(top).any():
+        # stairs and platforms are structure up to their top (their risers included), not
+        # what stands on them
+        known = np.isfinite(top)
+        grown = grow(known, 2)
+        filled = np.where(known, top, 0.0)
+        for _ in range(2):
+            nb = np.maximum.reduce([np.roll(filled, sh, ax) for ax in (0, 1) for sh in (1, -1)])
+            filled = np.where(grown & (filled == 0), nb, filled)
+        flat, inside = a.grid.spec.cells(q[:, :2])
+        cell = np.where(inside, flat, 0)
+        ok &= ~(inside & grown.ravel()[cell] & (q[:, 2] <= filled.ravel()[cell] + 0.15))
+    idx = idx[ok]
+    return pts[idx], a.plane_of[idx]
+
+
+class _Cells:
+    """The occupied cells of the object returns on the floor grid (``CELL_M``): each cell's
+    row and column, each return's cell, and a lookup grid of cell indices (-1: empty) for
+    neighbour queries, so that the work is on occupied cells only, however far they reach."""
+
+    def __init__(self, xy: np.ndarray):
+        ij = np.floor((xy - xy.min(axis=0)) / CELL_M).astype(np.int64)
+        self.dims = (int(ij[:, 0].max()) + 1, int(ij[:, 1].max()) + 1)
+        keys, self.of_point = np.unique(ij[:, 0] * self.dims[1] + ij[:, 1],
+                                        return_inverse=True)
+        self.rc = np.stack([keys // self.dims[1], keys % self.dims[1]], axis=1)
+        self.lookup = np.full(self.dims, -1, dtype=np.int64)
+        self.lookup[self.rc[:, 0], self.rc[:, 1]] = np.arange(len(keys))
+
+    def pairs(self, offsets: list[tuple[int, int]],
+              sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Index pairs ``(a, b)`` of occupied cells ``b = a + offset`` (among ``sel``)."""
+        src = np.arange(len(self.rc)) if sel is None else np.flatnonzero(sel)
+        out_a, out_b = [], []
+        for dr, dc in offsets:
+            r, c = self.rc[src, 0] + dr, self.rc[src, 1] + dc
+            inside = (r >= 0) & (r < self.dims[0]) & (c >= 0) & (c < self.dims[1])
+            nb = np.full(len(src), -1)
+            nb[inside] = self.lookup[r[inside], c[inside]]
+            hit = nb >= 0
+            if sel is not None:
+                hit[hit] = sel[nb[hit]]
+            out_a.append(src[hit])
+            out_b.append(nb[hit])
+        return np.concatenate(out_a), np.concatenate(out_b)
+
+
+def _half_offsets(k: int) -> list[tuple[int, int]]:
+    """The offsets to the cells within ``k`` (chessboard distance), one of each pair."""
+    return [(dr, dc) for dr in range(-k, k + 1) for dc in range(0, k + 1)
+            if dc > 0 or dr > 0]
+
+
+def _union(n: int, a: np.ndarray, b: np.ndarray, lab: np.ndarray | None = None) -> np.ndarray:
+    """Connected components of ``n`` nodes joined by the edges ``a - b``: each node's root,
+    the smallest node of its component (hooking and pointer jumping, whole arrays)."""
+    lab = np.arange(n) if lab is None else lab.copy()
+    while True:
+        la, lb = lab[a], lab[b]
+        differ = la != lb
+        if not differ.any():
+            return lab
+        np.minimum.at(lab, np.maximum(la, lb)[differ], np.minimum(la, lb)[differ])
+        while True:
+            nxt = lab[lab]
+            if np.array_equal(nxt, lab):
+                break
+            lab = nxt
+
+
+def _dense(roots: np.ndarray) -> tuple[np.ndarray, int]:
+    """Roots as labels 0..count-1 (in the order of their smallest member)."""
+    uniq, dense = np.unique(roots, return_inverse=True)
+    return dense, len(uniq)
+
+
+def _group_top(z: np.ndarray, lab: np.ndarray, count: int, q: float = 98.0) -> np.ndarray:
+    """The ``q`` percentile of ``z`` in each group (linear, as ``np.percentile``)."""
+    order = np.lexsort((z, lab))
+    zs = z[order]
+    n = np.bincount(lab, minlength=count)
+    start = np.concatenate([[0], np.cumsum(n)[:-1]])
+    pos = (q / 100.0) * np.maximum(n - 1, 0)
+    lo = np.floor(pos).astype(np.int64)
+    hi = np.minimum(lo + 1, np.maximum(n - 1, 0))
+    frac = pos - lo
+    a = zs[np.minimum(start + lo, len(zs) - 1)]
+    b = zs[np.minimum(start + hi, len(zs) - 1)]
+    return np.where(n > 0, a + (b - a) * frac, 0.0)
+
 
 
 def _hidden_below(members: np.ndarray, s: Shape, a: Analysis) -> bool:
@@ -411,7 +499,7 @@ def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.nda
         axis = np.array([-axis[1], axis[0]])
         u, v = v, -u
     side = -float(c @ np.array([-axis[1], axis[0]]))          # the scanner's side, across
-    edge = float(np.percentile(v, 98 if side > 0 else 2))
+    edge = float(_pct(v, [98 if side > 0 else 2])[0])
     front = np.abs(v - edge) < 0.35 * float(np.ptp(v))            # the front third
     z = members[:, 2]
     body = front & (z > 0.1) & (z < s.height - 0.1)
@@ -439,8 +527,8 @@ def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.nda
     return parts if long_enough else [members]
 
 
-def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
-                 obj: np.ndarray, p: ObjectParams) -> tuple[np.ndarray, set[int]]:
+def _join_tables(lab: np.ndarray, count: int, obj: np.ndarray,
+                 p: ObjectParams) -> tuple[np.ndarray, set[int]]:
     """One table from its pieces: seen from about its own height, a table is its top (or only
     the top's edge) and its legs or side panels, apart on the floor plan.
 
@@ -450,13 +538,15 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
     top (a flat surface: most returns near its height) and the others are thin (``leg_m``:
     legs, panels, the top's edge). A chair or a bin is never thin, so it stays apart.
 
+    Args:
+        lab: each return's cluster label, 0 to ``count - 1``.
+
     Returns:
-        The new labels, and the labels of the tables so joined that stand on legs only
-        (posts, not panels).
+        The new label of each old one, and the new labels of the tables so joined that
+        stand on legs only (posts, not panels).
     """
     if count < 2:
-        return labels, set()
-    lab = labels[ij[:, 0], ij[:, 1]]
+        return np.arange(count), set()
     order = np.argsort(lab, kind="stable")
     bounds = np.searchsorted(lab[order], np.arange(count + 1))
     pieces: dict[int, tuple[float, bool, bool]] = {}     # label: height, top, post
@@ -464,7 +554,7 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
         pts = obj[order[bounds[k]:bounds[k + 1]]]
         if len(pts) < 3:
             continue
-        h = float(np.percentile(pts[:, 2], 98))
+        h = float(_pct(pts[:, 2], [98])[0])
         if not p.table_top_min_m <= h <= p.table_top_max_m:
             continue
         _, length, width, _ = _rectangle(pts[:, :2])
@@ -478,7 +568,7 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
             post = length <= p.leg_m or near >= 0.35
             pieces[k] = (h, top, post)
     if len(pieces) < 2 or not any(top for _, top, _ in pieces.values()):
-        return labels, set()
+        return np.arange(count), set()
     parent = {k: k for k in pieces}
 
     def root(k: int) -> int:
@@ -519,7 +609,7 @@ def _join_tables(labels: np.ndarray, count: int, ij: np.ndarray,
     _, dense = np.unique(roots, return_inverse=True)
     on_legs = {int(dense[r]) for r, ks in groups.items()
                if len(ks) >= 2 and all(pieces[k][1] or pieces[k][2] for k in ks)}
-    return np.where(labels >= 0, dense[np.maximum(labels, 0)], -1), on_legs
+    return dense, on_legs
 
 
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:

@@ -74,6 +74,7 @@ class ObjectParams:
     """Objects as they stand, their classes and the hazards they make (``objects.py``)."""
 
     stand_radius_m: float = _rng(0, 2)             # returns this near the foot: stand, feet
+    range_m: float = _rng(1, 100)                  # objects are looked for this close
     low_obstacle_m: float = _rng(0.05, 1.5)        # an object under this trips (knee height)
     overhang_min_m: float = _rng(0.3, 3)           # an underside this high ...
     overhang_max_m: float = _rng(0.3, 3)           # ... to this high: an overhang

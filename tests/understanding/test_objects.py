@@ -73,17 +73,11 @@ def _post(x: float, y: float, top: float, n: int = 30) -> np.ndarray:
     return np.column_stack([np.full(n, x), np.full(n, y), z])
 
 
-def _labelled(pieces: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The grid labels, cells and points of pieces that are each their own cluster."""
-    obj = np.vstack(pieces)
-    lo = obj[:, :2].min(axis=0)
-    ij = np.floor((obj[:, :2] - lo) / ob.CELL_M).astype(np.int64)
-    labels = np.full(tuple(ij.max(axis=0) + 1), -1)
-    for k, piece in enumerate(pieces):
-        start = sum(len(q) for q in pieces[:k])
-        cells = ij[start:start + len(piece)]
-        labels[cells[:, 0], cells[:, 1]] = k
-    return labels, ij, obj
+def _labelled(pieces: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The cluster label of each return, and the returns, of pieces that are each their own
+    cluster."""
+    lab = np.concatenate([np.full(len(q), k) for k, q in enumerate(pieces)])
+    return lab, np.vstack(pieces)
 
 
 def test_a_table_top_edge_and_its_legs_are_one_table_a_chair_stays_apart(p):
@@ -94,9 +88,9 @@ def test_a_table_top_edge_and_its_legs_are_one_table_a_chair_stays_apart(p):
     chair = np.column_stack([gx.ravel(), gy.ravel(), np.full(100, 0.46)])
     chair = np.vstack([chair, np.column_stack([np.full(20, 2.0), np.linspace(-1.2, -0.75, 20),
                                                np.full(20, 0.85)])])
-    labels, ij, obj = _labelled([edge, *legs, chair])
-    joined, tables = ob._join_tables(labels, 4, ij, obj, p)
-    lab = joined[ij[:, 0], ij[:, 1]]
+    labels, obj = _labelled([edge, *legs, chair])
+    joined, tables = ob._join_tables(labels, 4, obj, p)
+    lab = joined[labels]
     n_edge, n_leg = len(edge), len(legs[0])
     assert len(set(lab[:n_edge + 2 * n_leg])) == 1            # edge and legs: one
     assert lab[0] in tables
@@ -104,9 +98,9 @@ def test_a_table_top_edge_and_its_legs_are_one_table_a_chair_stays_apart(p):
 
 
 def test_posts_without_a_top_stay_apart(p):
-    labels, ij, obj = _labelled([_post(1.0, 0.0, 0.7), _post(1.6, 0.0, 0.7)])
-    joined, tables = ob._join_tables(labels, 2, ij, obj, p)
-    assert len(set(joined[ij[:, 0], ij[:, 1]])) == 2 and tables == set()
+    labels, obj = _labelled([_post(1.0, 0.0, 0.7), _post(1.6, 0.0, 0.7)])
+    joined, tables = ob._join_tables(labels, 2, obj, p)
+    assert len(set(joined[labels])) == 2 and tables == set()
 
 
 def test_the_seminar_rooms_table_is_one_item():
