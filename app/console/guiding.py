@@ -28,7 +28,11 @@ BUMP_MARK_M = 0.25
 FREE_UNDER_USER_M = 0.15
 """An object's footprint is not marked this near the user: they stand there."""
 GIVE_UP_BUMPS = 3
-"""After this many bumps in a row while guided, guidance says there is no route and stops."""
+"""After this many bumps or refused steps with no step taken between them (turning on the
+spot is no way forward), guidance says there is no route and stops."""
+SAME_WAY_DEG = 15.0
+"""A route planned again round an obstacle seen near the way, whose first leg turns less than
+this from the way being walked, is said as the next instruction, without "Blocked"."""
 
 
 @dataclass
@@ -100,12 +104,12 @@ class Guide:
             flat = cells.ravel()
             flat[unknown] = s.remembered_codes(pts[unknown])
             cells = flat.reshape(cells.shape)
+        where_user = np.hypot(gx, gy) <= FREE_UNDER_USER_M  # the user stands there: free
         for bump in self.bumps:
             bx, by = s.to_user(bump)
-            cells[np.hypot(gx - bx, gy - by) <= BUMP_MARK_M] = OBSTACLE
+            cells[(np.hypot(gx - bx, gy - by) <= BUMP_MARK_M) & ~where_user] = OBSTACLE
         # what the body walks into at its height: objects' footprints (a table top over
         # floor the map shows free) and overhangs
-        where_user = np.hypot(gx, gy) <= FREE_UNDER_USER_M  # the user stands there: free
         for poly in footprints(s.model):
             cells[points_in_polygon(pts, poly).reshape(cells.shape) & ~where_user] = OBSTACLE
         rows = [bytes(r).decode("ascii") for r in cells]
@@ -185,7 +189,9 @@ class Guide:
         g = self.current
         if g is None:
             return
-        g.bumps = g.bumps + 1 if bumped else 0
+        # a turn is no way forward: only a step taken ends a run of bumps and refusals
+        moved = any(r.kind == "moved" for r in results)
+        g.bumps = 0 if moved else g.bumps + len(bumped)
         if g.bumps >= GIVE_UP_BUMPS:
             text = s.phraser.join([self._why(bumped[0].what), s.msg("route.no_route")])
             self.close()
@@ -196,7 +202,8 @@ class Guide:
         ins = next_instruction(g.route, Pose(x, y, heading), s.phraser, from_leg=g.leg)
         if not ins.arrived:
             blocked = bumped[0].what if bumped else self._blocked(g, ins)
-            if (blocked is not None or ins.off_route) and self._replan(blocked):
+            if (blocked is not None or ins.off_route) and self._replan(
+                    blocked, None if bumped else ins.turn_deg):
                 return
         g.leg, g.last = ins.leg, ins
         s.say(ins.text, "info")
@@ -240,8 +247,16 @@ class Guide:
             return s.msg("walking.floor_unseen")
         return s.msg("walking.blocked", what=s.part_word(what))
 
-    def _replan(self, what: str | None) -> bool:
-        """Plan again from here to the same item; say why and the new way."""
+    def _replan(self, what: str | None, way_deg: float | None = None) -> bool:
+        """Plan again from here to the same item; say why and the new way.
+
+        Args:
+            what: what blocked the way (a bump's part, ``floor`` for a refused step, an
+                obstacle seen near the way), or None when the user left the route.
+            way_deg: for an obstacle seen near the way, the turn the old instruction asked
+                for: a new way that turns less than :data:`SAME_WAY_DEG` from it is said
+                without "Blocked" (the way moved a little, nothing stands across it).
+        """
         from app.routes import Pose, describe_route, next_instruction
 
         s = self.s
@@ -261,12 +276,16 @@ class Guide:
             s.emit("guidance", text=text, arrived=False, replanned=False)
             return True
         lines = describe_route(route, s.phraser)[1:]
+        first = next_instruction(route, Pose(0.0, 0.0, 0.0), s.phraser)
+        if way_deg is not None and abs((first.turn_deg - way_deg + 180.0) % 360.0
+                                       - 180.0) < SAME_WAY_DEG:
+            lead, lines = [], [first.text]     # the same way, a little moved: the next step
         replans = g.replans + 1
         haptics = g.haptics
         self.current = self._follow(route, planner, g.item, g.target_world)
         self.current.replans, self.current.haptics = replans, haptics
         self.current.bumps = g.bumps
-        self.current.last = next_instruction(route, Pose(0.0, 0.0, 0.0), s.phraser)
+        self.current.last = first
         text = s.phraser.join([*lead, *lines])
         s.say(text, "warning" if lead else "info")
         s.emit("guidance", text=text, arrived=False, replanned=True,

@@ -164,7 +164,10 @@ class Walker:
 
         Vertical rays are cast down from :data:`HEAD_M` above the floor over the rectangle
         the body sweeps walking ``distance`` metres (its width, from its centre to its front);
-        a hit above :data:`LOW_HIT_M` that is not the ground is in the way.
+        a hit above :data:`LOW_HIT_M` that is not the ground is in the way. Only the ground
+        the body newly enters counts: where it stands it stands already. A thing the body
+        overlaps where it stands (the user placed where the scanner was, at a table's edge)
+        stops only a step that leads into it, not one that leads away from it.
 
         Returns:
             ``(label, metres ahead, height above the floor)`` of the nearest one.
@@ -173,30 +176,34 @@ class Walker:
         d = np.array([math.cos(h), math.sin(h)])
         side = np.array([-d[1], d[0]])
         r = self.body_radius_m
-        along = np.arange(0.0, distance + r + 1e-9, SWEEP_STEP_M)
+        along = np.arange(-r, distance + r + 1e-9, SWEEP_STEP_M)
         across = np.linspace(-r, r, 7)
-        a, c = np.meshgrid(along, across)
+        a, c = (v.ravel() for v in np.meshgrid(along, across))
+        under = np.hypot(a, c) <= r       # under the body now
+        keep = under | (a >= 0.0)
+        a, c, under = a[keep], c[keep], under[keep]
         px, py = self.position
-        # only the ground the body newly enters: where it stands now it stands already
-        keep = np.hypot(a.ravel(), c.ravel()) > r
-        a, c = a.ravel()[keep], c.ravel()[keep]
         xy = np.array([px, py]) + a[:, None] * d + c[:, None] * side
         floor = self.floor_height(self.position)
         origins = np.column_stack([xy, np.full(len(xy), floor + HEAD_M)])
         directions = np.tile([0.0, 0.0, -1.0], (len(origins), 1))
         rot, trans = pose_matrix(self.pose)
         ranges, part = self.sim.cast((origins - trans) @ rot, directions @ rot)
+        height = HEAD_M - ranges
+        labels = [self.sim.parts[i].label if i < len(self.sim.parts) else ""
+                  for i in part.tolist()]
+        solid = np.isfinite(ranges) & (height >= LOW_HIT_M) & np.array(
+            [bool(lab) and lab not in GROUND_LABELS for lab in labels], dtype=bool)
+        # what the body overlaps now, part by part: left behind when the step leads away
+        away = {int(i) for i in np.unique(part[solid & under])
+                if float(np.mean(a[solid & under & (part == i)])) < 0.0}
         best: tuple[str, float, float] | None = None
-        for k, (rng, idx) in enumerate(zip(ranges.tolist(), part.tolist(), strict=True)):
-            if not math.isfinite(rng) or idx >= len(self.sim.parts):
-                continue
-            label = self.sim.parts[idx].label
-            height = HEAD_M - rng
-            if label in GROUND_LABELS or height < LOW_HIT_M:
+        for k in np.nonzero(solid & ~under)[0].tolist():
+            if int(part[k]) in away:
                 continue
             ahead = float(a[k])
             if best is None or ahead < best[1]:
-                best = (label, ahead, height)
+                best = (labels[k], ahead, float(height[k]))
         return best
 
     def step(self, distance: float) -> StepResult:

@@ -21,6 +21,11 @@ GAP_CELLS = 2
 column or a diagonal) is a sampling gap of the scan, not unseen space: the scan's lines thin
 out with distance and leave such holes in open floor."""
 
+SHADOW_COS = 0.5
+"""An unknown cell is behind an obstacle cell when the way from the obstacle to it is within
+60 degrees of the scanner's line of sight through the obstacle; an unknown cell beside or
+in front of a thing (a sampling hole along a wall's face, seen edge-on) is no part of it."""
+
 
 @dataclass(frozen=True)
 class FloorMap:
@@ -135,6 +140,39 @@ def distance_to(mask: np.ndarray, resolution: float, max_m: float) -> np.ndarray
             moved = _shift(mask, dr, dc, False)
             np.minimum(out, np.where(moved, d, np.inf), out=out)
     return out
+
+
+def behind(mask: np.ndarray, gx: np.ndarray, gy: np.ndarray, resolution: float,
+           reach_m: float) -> np.ndarray:
+    """Cells within ``reach_m`` of a ``mask`` cell and behind it as seen from the scan's origin
+    (the way from the mask cell to the cell within 60 degrees of the line of sight).
+
+    Args:
+        mask: ``(rows, cols)`` booleans (the obstacle cells).
+        gx: user-frame x of every cell centre.
+        gy: user-frame y of every cell centre.
+        resolution: metres per cell.
+        reach_m: how far behind.
+
+    Returns:
+        ``(rows, cols)`` booleans (the mask cells themselves not included).
+    """
+    out = np.zeros(mask.shape, dtype=bool)
+    if not mask.any():
+        return out
+    rng = np.maximum(np.hypot(gx, gy), 1e-9)
+    ux, uy = gx / rng, gy / rng
+    reach = int(math.ceil(reach_m / resolution))
+    for dr in range(-reach, reach + 1):
+        for dc in range(-reach, reach + 1):
+            d = math.hypot(dr, dc) * resolution
+            if d == 0 or d > reach_m:
+                continue
+            # the line of sight at the cell stands for the one at the obstacle (a cell or two
+            # away): the offset from the obstacle to the cell must run along it
+            along = (dc * resolution * ux + dr * resolution * uy) >= SHADOW_COS * d
+            out |= _shift(mask, dr, dc, False) & along
+    return out & ~mask
 
 
 def sampling_gaps(cells: np.ndarray, gap: int = GAP_CELLS) -> np.ndarray:

@@ -38,7 +38,15 @@ import numpy as np
 
 from app.analysis.geometry2d import points_in_polygon
 from app.config import RoutesConfig
-from app.routes.floormap import HAZARD, OBSTACLE, UNKNOWN, FloorMap, distance_to, sampling_gaps
+from app.routes.floormap import (
+    HAZARD,
+    OBSTACLE,
+    UNKNOWN,
+    FloorMap,
+    behind,
+    distance_to,
+    sampling_gaps,
+)
 
 FREE, NEAR_HAZARD, RANK_UNKNOWN, RANK_HAZARD = 0, 1, 2, 3
 """Cell ranks, from best to worst: a leg never crosses a worse rank than its cell path."""
@@ -54,7 +62,8 @@ INFLATE_M = 0.2
 there is room, routes keep a wider berth (the map can be a cell off)."""
 INFLATE_COST = 2.0
 SHADOW_M = 0.2
-"""Unknown cells this near an obstacle cell count as obstacle (its unseen depth)."""
+"""Unknown cells this near an obstacle cell and behind it, seen from the scanner, count as
+obstacle (its unseen depth)."""
 EXTEND_FACTORS = (1.5, 2.0)
 """When no floor within ``arrive_m`` of the item can be reached, floor this many times farther
 out is tried."""
@@ -214,7 +223,7 @@ class Planner:
         # What the scan saw of a thing is its near face; the unseen cells just behind it are
         # taken as part of it (a person or a chair is deeper than one cell).
         obstacle = cells == OBSTACLE
-        shadow = (cells == UNKNOWN) & (distance_to(obstacle, res, SHADOW_M) <= SHADOW_M)
+        shadow = (cells == UNKNOWN) & behind(obstacle, gx, gy, res, SHADOW_M)
         self._obstacle = obstacle | shadow
         self._gaps = sampling_gaps(cells) & ~shadow
         self._obstacle_dist = distance_to(self._obstacle, res, cfg.clearance_m + res + INFLATE_M)

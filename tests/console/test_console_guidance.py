@@ -58,3 +58,45 @@ def test_guidance_needs_an_item_and_can_be_stopped():
     s.handle_key("G")
     assert printed[-1] == "Guidance stopped"
     s.close("test done")
+
+
+def test_guidance_gives_up_when_every_way_out_is_unseen_floor(make_model):
+    # the scanner's blind cone under a high scanner: the floor within 1.4 metres all round is
+    # unseen, so every step forward is refused; turning on the spot is no way forward either
+    from app.console.surveyors import ModelSurveyor
+    from app.console.walk import Walker
+    from app.sim.simulator import Simulator
+
+    model = make_model(hazards=False)
+    model["objects"] = []
+    rows = []
+    for r in range(45):
+        y = -2.5 + (r + 0.5) * 0.1
+        rows.append("".join("?" if (-2.0 + (c + 0.5) * 0.1) ** 2 + y * y < 1.4 ** 2 else "."
+                            for c in range(50)))
+    model["grid"] = {"resolution": 0.1, "origin": [-2.0, -2.5], "rows": rows}
+    cfg = load_config(None, {"speech": {"backend": "none"}})
+    walker = Walker(Simulator.from_scene_file("scenes/seminar_room.yaml", cfg))
+    events: list = []
+    printed: list[str] = []
+    s = build_session(cfg, surveyor=ModelSurveyor([model], walker=walker),
+                      on_event=lambda t, **f: events.append((t, f)), printer=printed.append,
+                      mode="screen-reader")
+    s.start()
+    s.handle_key("d")
+    assert s.current["id"].startswith("door-")
+    s.handle_key("g")
+    assert s.guide.current is not None
+    moves = 0
+    while s.guide.current is not None and moves < 20:
+        ins = s.guide.current.last
+        if abs(ins.turn_deg) >= 15:
+            s.walk(turn=round(ins.turn_deg / 15) * 15)
+        else:
+            s.walk(forward=0.5)
+        moves += 1
+    assert s.guide.current is None, printed[-6:]
+    assert sum(1 for t, _ in events if t == "refused") == 3
+    assert not any(t == "walk" and f.get("distance") for t, f in events)
+    assert "No route found" in [f for t, f in events if t == "guidance"][-1]["text"]
+    s.close("test done")

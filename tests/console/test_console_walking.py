@@ -97,3 +97,20 @@ def test_walker_bumps_into_a_wall(seminar):
     results = [w.step(0.5) for _ in range(4)]
     assert [r.kind for r in results] == ["moved", "moved", "moved", "bump"]
     assert results[-1].what == "wall" and results[-1].distance == pytest.approx(0.5, abs=0.1)
+
+
+def test_a_walker_standing_against_a_table_steps_away_from_it_but_not_into_it():
+    # table_edge puts the user where the scanner is, at the table's front edge: the body
+    # overlaps the table top it stands against
+    sim = Simulator.from_scene_file("scenes/table_edge.yaml", load_config())
+    w = Walker(sim)
+    assert w.position == pytest.approx((1.6, 2.0))
+    w.turn(30)                                   # away from the table, along its edge
+    assert w.step(0.5).kind == "moved"
+    w.place((1.6, 2.0), 180.0)                   # into it
+    bump = w.step(0.5)
+    assert bump.kind == "bump" and bump.what == "table"
+    assert bump.height == pytest.approx(0.74, abs=0.05)
+    w.place((1.85, 2.0), 180.0)                  # clear of it, then walking into it
+    bump = w.step(0.5)
+    assert bump.kind == "bump" and bump.what == "table"

@@ -283,6 +283,44 @@ def test_the_blind_cone_under_the_user_is_passable_and_the_goal_is_arrived_near(
     assert route.end[0] < 1.8
 
 
+def test_only_unknown_cells_behind_an_obstacle_seen_from_the_scanner_are_its_depth():
+    from app.routes.floormap import behind
+
+    fm = FloorMap.from_model(synthetic(["?" * 40] * 20, origin=(-1.0, -1.0)))
+    assert fm is not None
+    gx, gy = fm.centres()
+    mask = np.zeros(fm.shape, dtype=bool)
+    row, col = fm.cell_of((2.05, 0.05))
+    mask[row, col] = True
+    shadow = behind(mask, gx, gy, fm.resolution, 0.2)
+
+    def at(x: float, y: float) -> bool:
+        r, c = fm.cell_of((x, y))
+        return bool(shadow[r, c])
+
+    assert at(2.15, 0.05) and at(2.25, 0.05) and at(2.15, 0.15)     # behind it
+    assert not at(1.95, 0.05) and not at(1.85, 0.05)                  # in front of it
+    assert not at(2.05, 0.15) and not at(2.05, -0.05)                 # beside it
+    assert not at(2.05, 0.05) and not at(2.45, 0.05)                  # itself; too far
+
+
+def test_holes_along_a_walls_face_do_not_narrow_a_corridor():
+    # a corridor 1 m wide between two walls seen edge-on: the scan leaves unknown holes on
+    # the walls' faces, which are no part of the walls (taken as their depth, they would
+    # leave no way with the body's clearance)
+    grid = room(80, 12)
+    for c in range(80):
+        grid[0][c] = grid[11][c] = "#"
+        if c % 3 == 0:
+            grid[1][c] = grid[2][c] = grid[9][c] = grid[10][c] = "?"
+    m = synthetic(["".join(r) for r in grid], origin=(-1.0, -0.6))
+    planner = Planner.from_model(m, cfg())
+    assert planner is not None
+    route = planner.plan((6.0, 0.0))
+    assert route is not None and not route.narrow
+    check_route(route, m, cfg())
+
+
 def test_no_map_or_no_way_gives_no_route():
     from app.routes import plan_route
 
