@@ -37,11 +37,24 @@ class GridSpec:
         return cls(cfg.grid_resolution_m, (-half, -half), (n, n))
 
     def cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Flat cell index of each ``(N, 2)`` point and whether it falls inside the grid."""
-        col = np.floor((xy[:, 0] - self.origin[0]) / self.resolution).astype(np.int64)
-        row = np.floor((xy[:, 1] - self.origin[1]) / self.resolution).astype(np.int64)
+        """Flat cell index of each ``(N, 2)`` point and whether it falls inside the grid (the
+        index of a point outside is meaningless)."""
+        return self.cells_of(xy[:, 0], xy[:, 1])
+
+    def cells_of(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`cells` of the points' ``x`` and ``y`` given apart (contiguous columns are
+        read three times faster), in floating point, converted once."""
+        col = x - self.origin[0]
+        col /= self.resolution
+        np.floor(col, out=col)
+        row = y - self.origin[1]
+        row /= self.resolution
+        np.floor(row, out=row)
         inside = (row >= 0) & (row < self.shape[0]) & (col >= 0) & (col < self.shape[1])
-        return row * self.shape[1] + col, inside
+        row *= self.shape[1]
+        row += col
+        row[~inside] = 0
+        return row.astype(np.int64), inside
 
     def centers(self) -> tuple[np.ndarray, np.ndarray]:
         """User-frame x and y of every cell centre, each ``shape``."""
@@ -84,6 +97,62 @@ class FloorGrid:
         return [row.tobytes().decode("ascii") for row in sub], origin
 
 
+LAYERS = ("floor", "obstacle", "below", "low")
+"""The height bands counted per cell, in the order of :func:`layer_counts`."""
+
+
+def _bands(h: np.ndarray, cfg: AnalysisConfig) -> list[tuple[int, np.ndarray]]:
+    """The points of each height band: ``(layer, mask)`` pairs (the layer's index in
+    :data:`LAYERS`), or, when the bands do not overlap (the usual heights: the floor tolerance
+    under the obstacle height under ``z_max``), one ``(-1, code)`` pair found in one pass:
+    each point's band as 0 below, 1 floor, 2 low, 3 obstacle, 4 above ``z_max``."""
+    tol, low_top, top = cfg.floor_tolerance_m, cfg.obstacle_min_height_m, cfg.z_max_m
+    if tol <= low_top <= top:
+        code = (h >= -tol).view(np.int8).copy()
+        code += (h > tol).view(np.int8)
+        code += (h > low_top).view(np.int8)
+        code += (h > top).view(np.int8)
+        return [(-1, code)]
+    return [(0, np.abs(h) <= tol), (1, (h > low_top) & (h <= top)), (2, h < -tol),
+            (3, (h > tol) & (h <= low_top))]
+
+
+BAND_LAYER = (2, 0, 3, 1)
+"""The layer of :data:`LAYERS` of each band code 0-3 of :func:`_bands` (below, floor, low,
+obstacle)."""
+
+
+def _masks(h: np.ndarray, cfg: AnalysisConfig) -> list[tuple[int, np.ndarray]]:
+    """The points of each layer of :data:`LAYERS`: ``(layer, mask)`` pairs."""
+    bands = _bands(h, cfg)
+    if bands[0][0] >= 0:
+        return bands
+    code = bands[0][1]
+    return [(layer, code == band) for band, layer in enumerate(BAND_LAYER)]
+
+
+def layer_counts(user_points: np.ndarray, spec: GridSpec,
+                 cfg: AnalysisConfig) -> tuple[np.ndarray, int]:
+    """Points per cell of each layer of :data:`LAYERS`, ``(4, rows, columns)``, counted in one
+    ``bincount``, and how many points fell inside the grid."""
+    size = spec.shape[0] * spec.shape[1]
+    x, y, h = np.ascontiguousarray(user_points.T)
+    flat, inside = spec.cells_of(x, y)
+    bands = _bands(h, cfg)
+    if bands[0][0] < 0:
+        code = bands[0][1]
+        code[~inside] = 4
+        key = code.astype(np.int64)
+        key *= size
+        key += flat
+        counts = np.bincount(key, minlength=5 * size)[:4 * size].reshape(4, *spec.shape)
+        counts = counts[list(np.argsort(BAND_LAYER))]
+    else:
+        key = np.concatenate([flat[mask & inside] + layer * size for layer, mask in bands])
+        counts = np.bincount(key, minlength=4 * size).reshape(4, *spec.shape)
+    return counts, int(np.count_nonzero(inside))
+
+
 def project(user_points: np.ndarray, cfg: AnalysisConfig) -> FloorGrid:
     """Project user-frame points to the floor map.
 
@@ -95,24 +164,12 @@ def project(user_points: np.ndarray, cfg: AnalysisConfig) -> FloorGrid:
         The :class:`FloorGrid`.
     """
     spec = GridSpec.around_user(cfg)
-    flat, inside = spec.cells(user_points[:, :2])
-    h = user_points[:, 2]
-    size = spec.shape[0] * spec.shape[1]
-
-    def count(mask: np.ndarray) -> np.ndarray:
-        sel = mask & inside
-        return np.bincount(flat[sel], minlength=size).reshape(spec.shape)
-
-    tol = cfg.floor_tolerance_m
-    floor = count(np.abs(h) <= tol)
-    obstacle = count((h > cfg.obstacle_min_height_m) & (h <= cfg.z_max_m))
-    below = count(h < -tol)
-    low = count((h > tol) & (h <= cfg.obstacle_min_height_m))
+    counts, _ = layer_counts(user_points, spec, cfg)
+    floor, obstacle, below, low = (np.ascontiguousarray(c) for c in counts)
     cells = np.full(spec.shape, UNKNOWN, dtype=np.uint8)
     cells[floor > 0] = WALKABLE
     cells[obstacle >= cfg.min_obstacle_points] = OBSTACLE
     return FloorGrid(spec, cells, floor, obstacle, below, low)
-
 
 
 def add_points(grid: FloorGrid, user_points: np.ndarray, cfg: AnalysisConfig) -> int:
@@ -127,12 +184,9 @@ def add_points(grid: FloorGrid, user_points: np.ndarray, cfg: AnalysisConfig) ->
     """
     flat, inside = grid.spec.cells(user_points[:, :2])
     flat, h = flat[inside], user_points[inside, 2]
-    tol = cfg.floor_tolerance_m
-    for layer, mask in ((grid.floor, np.abs(h) <= tol),
-                        (grid.obstacle, (h > cfg.obstacle_min_height_m) & (h <= cfg.z_max_m)),
-                        (grid.below, h < -tol),
-                        (grid.low, (h > tol) & (h <= cfg.obstacle_min_height_m))):
-        np.add.at(layer.reshape(-1), flat[mask], 1)
+    layers = (grid.floor, grid.obstacle, grid.below, grid.low)
+    for layer, mask in _masks(h, cfg):
+        np.add.at(layers[layer].reshape(-1), flat[mask], 1)
     touched = np.unique(flat)
     cells = grid.cells.reshape(-1)
     keep = cells[touched] == HAZARD
