@@ -295,8 +295,14 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
             if shape.bottom >= p.hanging_m and _hidden_below(members, shape, a):
                 shape = replace(shape, bottom=0.0)   # its foot is hidden, not known to hang
             planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
-            for part in _side_by_side(members, shape, p):
-                part_shape = shape if part is members else shape_of(part, tall_m=p.tall_part_m)
+            parts = _off_the_top(members, shape, p)          # a table and its chairs
+            if len(parts) == 1:
+                parts = _overhanging(members, shape, p, a)   # a sign on its pole
+            if len(parts) == 1:
+                parts = _side_by_side(members, shape, p)     # shelves side by side
+            for part in parts:
+                part_shape = shape if part is members else \
+                    shape_of(part, legs=part is parts[0] and shape.legs, tall_m=p.tall_part_m)
                 item, hz = _object_item(part, part_shape, p, planar)
                 if item is not None:
                     items.append(item)
@@ -471,6 +477,114 @@ def _group_top(z: np.ndarray, lab: np.ndarray, count: int, q: float = 98.0) -> n
 
 
 
+TOP_BAND_M = 0.03            # a table top's cells reach its height within this
+TOP_ABOVE_M = 0.08           # cells reaching this far above it (a chair's back) ...
+TOP_BELOW_M = 0.15           # ... or only this far below it (a seat beside it) are not the top
+CHAIR_MIN_M = 0.2            # a piece so split off is at least this long ...
+CHAIR_MAX_M = 0.8            # ... and at most this long (a chair)
+TOP_LOWEST_M = 0.65          # a table or a desk top is this high (a bed, a side table lower) ...
+TOP_HIGHEST_M = 0.85         # ... to this high (a chair's back is higher)
+TOP_MIN_CELLS = 100          # a top covers this many cells (a quarter of a square metre) ...
+TOP_MIN_WIDTH_M = 0.4        # ... and is this wide at least
+
+
+def _off_the_top(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndarray]:
+    """A table or a desk and what stands against it, joined to it on the floor plan: chairs
+    tucked under it or pulled up to it. A top is a wide, flat layer of cells that all reach
+    the same height (``TOP_LOWEST_M`` to ``TOP_HIGHEST_M``) and make most of the object's
+    cells; a chair's back reaches above it (``TOP_ABOVE_M``), its seat beside it stays
+    below (``TOP_BELOW_M``): such cells, 8-connected, with a back among them, of at least
+    ``MIN_POINTS`` returns and ``CHAIR_MIN_M`` to ``CHAIR_MAX_M`` long, are each a thing of
+    its own.
+
+    Returns:
+        The table's returns first, then each piece's (``[members]`` when nothing is split).
+    """
+    if not p.table_top_min_m <= s.height <= 1.2 or len(members) < 3 * MIN_POINTS:
+        return [members]
+    cells = _Cells(members[:, :2])
+    n = len(cells.rc)
+    reach = np.full(n, -np.inf)
+    np.maximum.at(reach, cells.of_point, members[:, 2])
+    band = (reach >= TOP_LOWEST_M) & (reach <= TOP_HIGHEST_M)
+    if band.sum() < TOP_MIN_CELLS:
+        return [members]
+    hist = np.bincount(((reach[band] - TOP_LOWEST_M) / 0.02).astype(np.int64))
+    h = TOP_LOWEST_M + (int(np.argmax(hist)) + 0.5) * 0.02    # the top's height
+    top = np.abs(reach - h) <= TOP_BAND_M
+    if top.sum() < TOP_MIN_CELLS or top.sum() < 0.5 * n:
+        return [members]
+    _, length, width, _ = _rectangle(cells.rc[top] * CELL_M)
+    if width < TOP_MIN_WIDTH_M:
+        return [members]                        # a sofa's back, a bench: no table top
+    above = ~top & (reach > h + TOP_ABOVE_M)
+    rest = above | (~top & (reach < h - TOP_BELOW_M))
+    if not above.any():
+        return [members]
+    a, b = cells.pairs([(0, 1), (1, 0), (1, 1), (1, -1)], rest)
+    piece, count = _dense(_union(n, a, b))
+    piece = np.where(rest, piece, -1)[cells.of_point]
+    out, taken = [], np.zeros(len(members), dtype=bool)
+    for k in np.unique(piece[(piece >= 0) & above[cells.of_point]]):   # a back in it
+        sel = piece == k
+        if sel.sum() < MIN_POINTS:
+            continue
+        q = members[sel]
+        if CHAIR_MIN_M <= _rectangle(q[:, :2])[1] <= CHAIR_MAX_M:
+            out.append(q)
+            taken |= sel
+    if not out or (~taken).sum() < MIN_POINTS:
+        return [members]
+    return [members[~taken], *out]
+
+
+HANG_MIN_M = 0.3             # what hangs off a thing reaches this far on the floor plan
+FLOOR_UNDER_SHARE = 0.3      # ... with the floor seen under this share of its map cells
+
+
+def _overhanging(members: np.ndarray, s: Shape, p: ObjectParams,
+                 a: Analysis) -> list[np.ndarray]:
+    """What sticks out at head height from a thing that stands on the floor (a sign on its
+    pole, a board over a cupboard): the cells whose lowest return is at least
+    ``overhang_min_m`` high, when they reach ``HANG_MIN_M`` beyond what stands, are as long,
+    and the space under them was seen (not hidden by something nearer) down to the floor,
+    are a thing of their own, which the cane misses.
+
+    Returns:
+        What stands first, then what hangs (``[members]`` when nothing does).
+    """
+    if s.bottom >= p.overhang_min_m or s.height < p.overhang_min_m + 0.2 \
+            or len(members) < 2 * MIN_POINTS or classify(s, p=p)[0] == "lamp":
+        return [members]
+    cells = _Cells(members[:, :2])
+    low = np.full(len(cells.rc), np.inf)
+    np.minimum.at(low, cells.of_point, members[:, 2])
+    high_cell = low >= p.overhang_min_m
+    high = high_cell[cells.of_point]
+    if high.sum() < MIN_POINTS or (~high).sum() < MIN_POINTS:
+        return [members]
+    # it sticks out: beyond the foot of what stands (a person's shoulders do not)
+    up, foot = cells.rc[high_cell], cells.rc[~high_cell]
+    gap = np.min(np.abs(up[:, None, :] - foot[None, :, :]).max(axis=2), axis=1)
+    if float(gap.max()) * CELL_M < HANG_MIN_M:
+        return [members]
+    hang = members[high]
+    hs = shape_of(hang, tall_m=p.tall_part_m)
+    if hs.length < HANG_MIN_M or _hidden_below(hang, hs, a) or not _floor_under(hang, a):
+        return [members]
+    return [members[~high], hang]
+
+
+def _floor_under(pts: np.ndarray, a: Analysis) -> bool:
+    """Whether the floor was seen under at least ``FLOOR_UNDER_SHARE`` of the map cells
+    that the returns lie over (not a flight of stairs going up, whose upper treads also have
+    nothing under them at the floor's height)."""
+    flat, inside = a.grid.spec.cells(pts[:, :2])
+    under = np.unique(flat[inside])
+    return len(under) > 0 and float(np.mean(a.grid.floor.ravel()[under] > 0)) \
+        >= FLOOR_UNDER_SHARE
+
+
 def _hidden_below(members: np.ndarray, s: Shape, a: Analysis) -> bool:
     """Whether the space under an object seen only high up is hidden from the scanner (by
     something in front), so that it may stand on the floor: it hangs only when the beams saw
@@ -613,8 +727,10 @@ def _join_tables(lab: np.ndarray, count: int, obj: np.ndarray,
 
 
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
-    """An open door's leaf: thin, door-high and door-wide, with an end at a wall."""
-    if not (s.width <= 0.12 and 1.7 <= s.height <= 2.3 and 0.5 <= s.length <= 1.3):
+    """An open door's leaf: thin, door-high and door-wide, a metre tall at least (a sign
+    sticking out of a wall at head height is no leaf), with an end at a wall."""
+    if not (s.width <= 0.12 and 1.7 <= s.height <= 2.3 and 0.5 <= s.length <= 1.3
+            and s.height - s.bottom >= 1.0):
         return False
     xy = members[:, :2]
     return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < 0.2 for w in a.walls)

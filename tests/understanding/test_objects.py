@@ -172,3 +172,64 @@ def test_a_lidar_scan_of_a_furnished_room_is_analysed(config, seed):
     scores = evaluate_scene(f"generated-{seed}", config, get_profile("lidar64"),
                             generated_scene(seed))
     assert scores["objects"]["true"] > 0 and scores["objects"]["detected"] > 0
+
+
+def test_cells_join_what_touches_even_diagonally_and_nothing_else():
+    # two blobs 20 cm apart, and a third touching the second only at a corner
+    xy = (np.array([[0, 0], [1, 0], [6, 0], [7, 1], [8, 2]]) + 0.5) * ob.CELL_M
+    xy[0] -= 0.4 * ob.CELL_M             # the lowest corner, so that every cell is exact
+    cells = ob._Cells(xy)
+    lab, count = ob._dense(ob._union(len(cells.rc), *cells.pairs(
+        [(0, 1), (1, 0), (1, 1), (1, -1)])))
+    per_point = lab[cells.of_point]
+    assert count == 2
+    assert per_point[0] == per_point[1] and len(set(per_point[2:])) == 1
+    assert per_point[0] != per_point[2]
+
+
+def test_clusters_far_beyond_the_map_cost_no_whole_grid(p):
+    # two posts 25 metres apart: a dense grid would be 500 by 500 cells; the cells hold 2
+    pts = np.vstack([_post(1.0, 0.0, 1.5), _post(26.0, 0.0, 1.5)])
+    cells = ob._Cells(pts[:, :2])
+    assert len(cells.rc) == 2
+    lab, count = ob._dense(ob._union(len(cells.rc), *cells.pairs(ob._half_offsets(6))))
+    assert count == 2
+
+
+def _slab(x0, x1, y0, y1, z, step=0.03):
+    gx, gy = np.meshgrid(np.arange(x0, x1, step), np.arange(y0, y1, step))
+    return np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
+
+
+def _back(x, y0, y1, z0, z1, step=0.03):
+    gy, gz = np.meshgrid(np.arange(y0, y1, step), np.arange(z0, z1, step))
+    return np.column_stack([np.full(gy.size, x), gy.ravel(), gz.ravel()])
+
+
+def test_a_chair_tucked_under_a_table_is_its_own_item(p):
+    table = _slab(2.0, 3.2, -0.4, 0.4, 0.74)
+    chair = _back(1.85, -0.2, 0.25, 0.47, 0.92)            # its back, beyond the table's edge
+    members = np.vstack([table, chair])
+    parts = ob._off_the_top(members, ob.shape_of(members), p)
+    assert len(parts) == 2
+    assert len(parts[0]) == len(table) and len(parts[1]) == len(chair)
+    assert ob.classify(ob.shape_of(parts[1]), p=p)[0] == "chair"
+    # a sofa's back is no table top: its seat stays with it
+    sofa = np.vstack([_slab(2.0, 4.0, -0.45, 0.25, 0.42), _slab(2.0, 4.0, 0.25, 0.45, 0.85)])
+    assert len(ob._off_the_top(sofa, ob.shape_of(sofa), p)) == 1
+    # nor is a bed's mattress: its headboard stays with it
+    bed = np.vstack([_slab(2.0, 4.0, -0.7, 0.7, 0.55), _back(4.0, -0.7, 0.7, 0.3, 0.95)])
+    assert len(ob._off_the_top(bed, ob.shape_of(bed), p)) == 1
+
+
+def test_a_sign_on_a_pole_is_an_overhang_the_pole_is_not():
+    pole = {"class": "pole", "position": [3.5, 4.2], "size": [0.08, 0.08, 2.2]}
+    sign = {"class": "sign", "position": [3.05, 4.2], "size": [0.8, 0.04, 0.4],
+            "elevation": 1.6}                        # sticking out of it toward the user
+    m = model_of(objects=[pole, sign])
+    over = [h for h in m["hazards"] if h["type"] == "overhang"]
+    assert len(over) == 1 and abs(over[0]["height"] - 1.6) < 0.1, m["hazards"]
+    assert len(m["objects"]) == 2
+    # the pole alone hangs nothing over the floor
+    alone = model_of(objects=[pole])
+    assert not [h for h in alone["hazards"] if h["type"] == "overhang"]
