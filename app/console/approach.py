@@ -202,10 +202,12 @@ class ApproachTracker:
             if t.seen_now:
                 continue
             d = self._remembered_distance(t, to_user)
-            if d is None or d > EVERY_STEP_M or d > t.last_m - CLOSER_M:
-                t.facing = d is not None
+            turned_to = d is not None and not t.facing
+            t.facing = d is not None
+            nearer = d is not None and d <= EVERY_STEP_M and d <= t.last_m - CLOSER_M
+            if d is None or not (turned_to or nearer):
                 continue
-            t.last_m, t.facing = d, True
+            t.last_m = d
             out.append(self._warning(t, place(t.item, (max(d, 0.0), 0.0)), d,
                                      remembered=True))
         out.sort(key=lambda w: (not w.stop, not w.urgent, w.item.get("distance", 0.0)))

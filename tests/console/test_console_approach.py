@@ -1,5 +1,6 @@
 """Walking straight at every bundled hazard from 3 metres: warned at every step within 2 metres,
-the last warning urgent, "Stop" before any fall, no bump without a warning first.
+the last warning urgent, "Stop" before any fall, no bump without a warning first, and said
+again when the user turns away and back to face it.
 
 Run as a script for the figures of every walk: ``.venv/bin/python
 tests/console/test_console_approach.py``.
@@ -27,6 +28,8 @@ START_M = 3.0
 STEP_M = 0.5
 WITHIN_M = 2.0
 MAX_STEPS = 10
+TURN_TEST_M = 1.5
+"""Within this distance the walk turns away and back once: the hazard must be said again."""
 
 
 def _config():
@@ -44,6 +47,9 @@ class Walk:
     steps: list[dict[str, Any]] = field(default_factory=list)
     end: str = "walked"
     start: tuple[float, float] = (0.0, 0.0)
+    resaid_on_turn: bool | None = None
+    """Turned away (90 degrees) and back to face it within 1 and a half metres: said again?
+    (None: the walk never came that near.)"""
 
     @property
     def within(self) -> list[dict[str, Any]]:
@@ -149,6 +155,12 @@ def _one_walk(scene: Path, config, h: dict[str, Any], region: np.ndarray,
         walk.steps.append({"true_m": round(true_m, 2), **pending})
         if true_m <= 0.0:
             break
+        if walk.resaid_on_turn is None and STEP_M < true_m <= TURN_TEST_M:
+            session.walk(turn=90)
+            mark = len(events)
+            session.walk(turn=-90)
+            walk.resaid_on_turn = _said(events, mark, family)["warned"]
+            mark = len(events)
         results = session.walk(forward=STEP_M)
         pending = _said(events, mark, family)
         mark = len(events)
@@ -192,6 +204,8 @@ def report(walks: list[Walk]) -> dict[str, int]:
         "bumps": sum(1 for w in walks if w.end == "bump"),
         "silent_bumps": sum(1 for w in walks if w.silent_bump),
         "early_urgent": sum(w.early_urgent for w in walks),
+        "turned_back": sum(1 for w in walks if w.resaid_on_turn is not None),
+        "turned_back_not_resaid": sum(1 for w in walks if w.resaid_on_turn is False),
     }
 
 
@@ -206,6 +220,32 @@ def test_walking_straight_at_a_hazard_is_warned_all_the_way(scene: Path):
     assert figures["last_not_urgent"] == 0, detail
     assert figures["falls_without_stop"] == 0, detail
     assert figures["silent_bumps"] == 0, detail
+    assert figures["turned_back_not_resaid"] == 0, detail
+
+
+def test_a_hazard_the_scan_no_longer_shows_is_said_again_on_turning_back_to_face_it():
+    from app.console.approach import ApproachTracker
+
+    tracker = ApproachTracker(step_m=0.5, body_radius_m=0.25)
+    cable = {"id": "hazard-1", "type": "cable", "severity": "warning", "position": [1.5, 0.0],
+             "distance": 1.5, "bearing_deg": 0.0,
+             "region": [[1.5, -1.0], [1.55, -1.0], [1.55, 1.0], [1.5, 1.0]]}
+
+    def same(p):
+        return (float(p[0]), float(p[1]))
+
+    def left(p):        # the user frame turned 90 degrees to the left: scene to user
+        return (float(p[1]), -float(p[0]))
+
+    assert len(tracker.step([cable], same, same)) == 1
+    # turned away: the scan shows it no more, it is off the way
+    assert tracker.step([], lambda p: (-float(p[1]), float(p[0])), left) == []
+    # turned back: still not shown by the scan (a thin cable), said again from memory
+    again = tracker.step([], same, same)
+    assert len(again) == 1 and again[0].remembered
+    assert again[0].item["distance"] == pytest.approx(1.5, abs=0.06)
+    # standing still facing it: not said once more
+    assert tracker.step([], same, same) == []
 
 
 if __name__ == "__main__":
@@ -217,6 +257,7 @@ if __name__ == "__main__":
             marks = " ".join(f"{s['true_m']}:{'W' if s['warned'] else '-'}"
                              f"{'U' if s['urgent'] else ''}{'S' if s['stop'] else ''}"
                              f"{'O' if s['obstacle'] else ''}" for s in w.steps)
-            print(f"{w.scene:15} {w.hazard:32} {w.end:8} {marks}")
+            turn = {None: "", True: " turned back: said again", False: " turned back: SILENT"}
+            print(f"{w.scene:15} {w.hazard:32} {w.end:8} {marks}{turn[w.resaid_on_turn]}")
     print(report(everything))
     sys.exit(0)
