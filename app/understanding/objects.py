@@ -61,10 +61,11 @@ class Shape:
     mid_cover: float = 0.0
 
 
-def _pct(x: np.ndarray, qs: list[float]) -> np.ndarray:
-    """The ``qs`` percentiles of ``x`` (along its first axis), as ``np.percentile``'s linear
-    method gives them, without its overhead (it is called for every object, many times)."""
-    xs = np.sort(x, axis=0)
+def _pct(x: np.ndarray, qs: list[float], is_sorted: bool = False) -> np.ndarray:
+    """The ``qs`` percentiles of ``x`` (along its first axis; ``is_sorted``: it is sorted), as
+    ``np.percentile``'s linear method gives them, without its overhead (it is called for every
+    object, many times)."""
+    xs = x if is_sorted else np.sort(x, axis=0)
     pos = np.asarray(qs, dtype=np.float64) / 100.0 * (len(xs) - 1)
     lo = np.floor(pos).astype(np.int64)
     hi = np.minimum(lo + 1, len(xs) - 1)
@@ -127,7 +128,8 @@ def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape
     centre, length, width, yaw = _rectangle(pts[:, :2], axes)
     along, across = _tall_spans(pts, length, width, tall_m, axes)
     z = pts[:, 2]
-    height = float(_pct(z, [98])[0])
+    zs = np.sort(z)
+    height = float(_pct(zs, [98], is_sorted=True)[0])
     hist = np.bincount(np.clip((z / 0.05).astype(int), 0, 60), minlength=61)
     share = hist / max(hist.sum(), 1)
     peaks = np.flatnonzero((share > 0.06) & (share >= np.roll(share, 1))
@@ -137,11 +139,11 @@ def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape
     return Shape(length=max(length, 0.05), width=max(width, 0.05), height=height,
                  top_share=float(np.mean(z > height - 0.15)),
                  mid_share=float(np.mean((z > 0.15) & (z < max(height - 0.2, 0.2)))),
-                 levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2]),
+                 levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2], axes[3]),
                  round=_round(pts[z < height - 0.05, :2]), mid_width=_mid_width(pts),
                  head_ratio=_head_ratio(pts, height),
                  centre=(float(centre[0]), float(centre[1])), yaw=yaw,
-                 bottom=float(np.sort(z)[min(2, len(z) - 1)]), tall_along=along,
+                 bottom=float(zs[min(2, len(z) - 1)]), tall_along=along,
                  tall_across=across, legs=legs, mid_cover=_mid_cover(pts, height, axes))
 
 
@@ -156,8 +158,9 @@ def _mid_cover(pts: np.ndarray, height: float, axes: Axes | None = None) -> floa
     for x in (u, v):
         lo, hi = (float(e) for e in _pct(x, [2, 98]))
         n = max(1, int((hi - lo) / CELL_M) + 1)
-        bins = np.unique(np.clip(((x[mid] - lo) / CELL_M).astype(int), 0, n - 1))
-        best = max(best, len(bins) / n)
+        bins = np.bincount(np.clip(((x[mid] - lo) / CELL_M).astype(int), 0, n - 1),
+                           minlength=n)
+        best = max(best, np.count_nonzero(bins) / n)
     return best
 
 
@@ -181,11 +184,14 @@ def _mid_width(pts: np.ndarray) -> float:
     return _spread(mid)
 
 
-def _hollow(xy: np.ndarray) -> bool:
-    """Returns at the front and the back of the footprint but few between (open shelves)."""
-    rel = xy - xy.mean(axis=0)
-    _, vecs = np.linalg.eigh(rel.T @ rel)
-    v = rel @ vecs[:, 0]
+def _hollow(xy: np.ndarray, across: np.ndarray | None = None) -> bool:
+    """Returns at the front and the back of the footprint but few between (open shelves);
+    ``across``: each return's position across the footprint's main axis, when known."""
+    if across is None:
+        rel = xy - xy.mean(axis=0)
+        _, vecs = np.linalg.eigh(rel.T @ rel)
+        across = rel @ vecs[:, 0]
+    v = across
     lo, hi = _pct(v, [2, 98])
     if hi - lo < 0.2:
         return False
@@ -369,15 +375,13 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
         if r == "wall" and k not in wall_planes:
             roles[k] = "other"
     structure = np.isin(roles, ["floor", "ceiling", "wall"])
-    z = pts[:, 2]
-    foot2 = pts[:, 0] ** 2 + pts[:, 1] ** 2
-    keep = ~structure[a.plane_of] & (z > cfg.obstacle_min_height_m) \
-        & (z <= cfg.z_max_m + 0.3) & (foot2 <= p.range_m ** 2)
-    # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
-    keep &= ~((foot2 < p.stand_radius_m ** 2) & (z < a.floor.offset + 0.1))
-    idx = np.flatnonzero(keep)                 # the rest is tested on these only
+    idx = np.flatnonzero(~structure[a.plane_of])      # the rest is tested on these only
     q = pts[idx]
-    ok = np.ones(len(idx), dtype=bool)
+    z = q[:, 2]
+    foot2 = q[:, 0] ** 2 + q[:, 1] ** 2
+    ok = (z > cfg.obstacle_min_height_m) & (z <= cfg.z_max_m + 0.3) & (foot2 <= p.range_m ** 2)
+    # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
+    ok &= ~((foot2 < p.stand_radius_m ** 2) & (z < a.floor.offset + 0.1))
     for w in a.walls:                               # a wall's own clutter: frames, leaves
         d = q[:, :2] @ w.normal + w.offset
         s = q[:, :2] @ w.direction
@@ -402,34 +406,33 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
 
 class _Cells:
     """The occupied cells of the object returns on the floor grid (``CELL_M``): each cell's
-    row and column, each return's cell, and a lookup grid of cell indices (-1: empty) for
-    neighbour queries, so that the work is on occupied cells only, however far they reach."""
+    row and column, each return's cell, and a lookup table of cell indices (-1: empty) over
+    the cells' bounding box, padded by ``PAD`` cells, for neighbour queries: the work is on
+    occupied cells only, however far they reach."""
+
+    PAD = 8                  # the farthest neighbour asked for (TALL_GAP_CELLS + 1 and less)
 
     def __init__(self, xy: np.ndarray):
         ij = np.floor((xy - xy.min(axis=0)) / CELL_M).astype(np.int64)
-        self.dims = (int(ij[:, 0].max()) + 1, int(ij[:, 1].max()) + 1)
-        keys, self.of_point = np.unique(ij[:, 0] * self.dims[1] + ij[:, 1],
-                                        return_inverse=True)
-        self.rc = np.stack([keys // self.dims[1], keys % self.dims[1]], axis=1)
-        self.lookup = np.full(self.dims, -1, dtype=np.int64)
-        self.lookup[self.rc[:, 0], self.rc[:, 1]] = np.arange(len(keys))
+        cols = int(ij[:, 1].max()) + 1
+        keys, self.of_point = np.unique(ij[:, 0] * cols + ij[:, 1], return_inverse=True)
+        self.rc = np.stack([keys // cols, keys % cols], axis=1)
+        self.width = cols + 2 * self.PAD
+        self.flat = (self.rc[:, 0] + self.PAD) * self.width + self.rc[:, 1] + self.PAD
+        self.table = np.full((int(ij[:, 0].max()) + 1 + 2 * self.PAD) * self.width, -1,
+                             dtype=np.int64)
+        self.table[self.flat] = np.arange(len(keys))
 
     def pairs(self, offsets: list[tuple[int, int]],
               sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Index pairs ``(a, b)`` of occupied cells ``b = a + offset`` (among ``sel``)."""
         src = np.arange(len(self.rc)) if sel is None else np.flatnonzero(sel)
-        out_a, out_b = [], []
-        for dr, dc in offsets:
-            r, c = self.rc[src, 0] + dr, self.rc[src, 1] + dc
-            inside = (r >= 0) & (r < self.dims[0]) & (c >= 0) & (c < self.dims[1])
-            nb = np.full(len(src), -1)
-            nb[inside] = self.lookup[r[inside], c[inside]]
-            hit = nb >= 0
-            if sel is not None:
-                hit[hit] = sel[nb[hit]]
-            out_a.append(src[hit])
-            out_b.append(nb[hit])
-        return np.concatenate(out_a), np.concatenate(out_b)
+        step = np.array([dr * self.width + dc for dr, dc in offsets], dtype=np.int64)
+        nb = self.table[self.flat[src][:, None] + step[None, :]]
+        hit = nb >= 0
+        if sel is not None:
+            hit &= np.append(sel, False)[nb]          # -1 (empty) reads the False
+        return np.broadcast_to(src[:, None], nb.shape)[hit], nb[hit]
 
 
 def _half_offsets(k: int) -> list[tuple[int, int]]:
@@ -664,13 +667,11 @@ def _join_tables(lab: np.ndarray, count: int, obj: np.ndarray,
     order = np.argsort(lab, kind="stable")
     bounds = np.searchsorted(lab[order], np.arange(count + 1))
     pieces: dict[int, tuple[float, bool, bool]] = {}     # label: height, top, post
-    for k in range(count):
+    heights = _group_top(obj[:, 2], lab, count)
+    for k in np.flatnonzero((np.diff(bounds) >= 3) & (heights >= p.table_top_min_m)
+                            & (heights <= p.table_top_max_m)).tolist():
         pts = obj[order[bounds[k]:bounds[k + 1]]]
-        if len(pts) < 3:
-            continue
-        h = float(_pct(pts[:, 2], [98])[0])
-        if not p.table_top_min_m <= h <= p.table_top_max_m:
-            continue
+        h = float(heights[k])
         _, length, width, _ = _rectangle(pts[:, :2])
         # a top: a wide surface with many returns near its height, or, seen edge on, a slab
         # with most of them just under it (a chair's back, a board on end, spreads down)
