@@ -11,7 +11,8 @@ Matching rules (also printed by ``guidedog evaluate --help``):
   a door's state is right when it equals the true state. Only those the sensor reaches are
   scored (ideal returns on or through them); a found one at an unseen one is not false.
 - what is scored: the hazards and objects the scanner can see at all (an ideal return in the
-  hazard's region, on the object); the others are listed as unseen, not counted.
+  hazard's region, 10 on the object: fewer are a speck no scan tells from noise); the others
+  are listed as unseen, not counted.
 - hazards: a true hazard whose region is within 6 metres is found when a found hazard of the
   same family (down: step_down, stairs_down, drop_off; up: step_up, stairs_up; ramp: ramp_up,
   ramp_down; low_obstacle; overhang) has its position within 0.5 metres of the true region.

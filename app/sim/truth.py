@@ -28,6 +28,8 @@ from app.sim.scene import FloorFeature
 from app.sim.simulator import Simulator, pose_matrix
 
 LOW_OBSTACLE_MAX_M = 0.35        # an object up to this high is also a low-obstacle hazard
+SEEN_MIN_RETURNS = 10            # an object hit by fewer ideal returns is out of sight: a speck
+                                 # that no scan can tell from noise (none so seen is ever found)
 FLOOR_LABELS = ("floor",)
 SURFACE_LABELS = ("floor", "stairs", "step", "ramp", "drop_off", "ceiling")
 GROUND_LABELS = ("floor", "stairs", "step", "ramp", "drop_off")
@@ -183,19 +185,20 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
                             "height": _r(o.size[2] if low else o.elevation), **placed(near),
                             "feature": o.cls, "object": k})
     # what the scanner can see at all: a hazard with an ideal return in its region, an object
-    # with one on it (evaluate scores only these; the rest are listed as unseen)
+    # with SEEN_MIN_RETURNS on it (evaluate scores only these; the rest are listed as unseen)
     ground = np.isin(sim.labels[part], GROUND_LABELS)       # returns from the floor's surfaces
     hits_xy = frame.xy(hits[ground, :2])
     for h in hazards:
         poly = np.array(h["region"])
         if "object" in h:
-            h["seen"] = bool((instance == f"object-{h.pop('object')}").any())  # as its object
+            h["seen"] = bool(np.count_nonzero(instance == f"object-{h.pop('object')}")
+                             >= SEEN_MIN_RETURNS)                        # as its object
         elif h["feature"] == "cable":
             h["seen"] = True
         else:
             h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
     for k, obj in enumerate(objects):
-        obj["seen"] = bool((instance == f"object-{k}").any())
+        obj["seen"] = bool(np.count_nonzero(instance == f"object-{k}") >= SEEN_MIN_RETURNS)
     rot, _ = pose_matrix(pose)
     normal_sensor = rot.T @ np.array([0.0, 0.0, 1.0])
     return {"walls": walls, "doors": doors, "windows": windows, "hazards": hazards,
