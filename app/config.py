@@ -110,6 +110,8 @@ class AnalysisConfig:
     wall_merge_angle_deg: float = _rng(0, 45)
     wall_merge_thickness_m: float = _rng(0, 2)
     wall_face_m: float = _rng(0.005, 0.5)
+    wall_through_gap_m: float = _rng(0.05, 5)
+    wall_through_returns: int = _rng(1)
     seed: int = _rng(0)
     threads: int = _rng(0, 256)
     gravity: tuple[float, float, float] = _rng()

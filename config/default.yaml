@@ -130,6 +130,21 @@ analysis:
   wall_merge_thickness_m: 0.3
   # The merged wall's line is refit on the returns this close to it (metres).
   wall_face_m: 0.06
+  # A gap along a wall wider than this (metres), floor to ceiling, with at least ...
+  wall_through_gap_m: 0.25
+  # ... this many returns seen through it beyond the line, parts the wall: a plane whose
+  # parts are all shorter than wall_min_length_m is columns in a row, not a wall.
+  wall_through_returns: 5
+  # Seed of RANSAC and of the simulator's noise: the same input gives the same model.
+  seed: 0
+  # Threads for Open3D (0: all cores).
+  threads: 0
+  # Gravity (pointing down) in the sensor's frame, for every cloud analysed, as --gravity;
+  # [0, 0, 0]: not given (a scene or the scanner's mount gives its own; else "up" above).
+  gravity: [0.0, 0.0, 0.0]
+  # Forward in the sensor's frame, as --forward: ahead is its projection on the floor;
+  # [0, 0, 0]: not given (the source's own, else the sensor's x axis).
+  forward: [0.0, 0.0, 0.0]
   # Seed of RANSAC and of the simulator's noise: the same input gives the same model.
   seed: 0
   # Threads for Open3D (0: all cores).
@@ -234,6 +249,21 @@ analysis:
       # A gap hidden below by this share, with the beams gone through above it, is a possible
       # door (state unknown).
       hidden_share: 0.5
+      # A window's gap in the wall is this wide at least ...
+      window_width_min_m: 0.4
+      # ... and at most (metres);
+      window_width_max_m: 3.5
+      # its sill, the top of the wall below it, at least this high (metres) ...
+      min_sill_m: 0.15
+      # ... and its pane, with no wall, at least this tall (metres) below wall again.
+      min_pane_m: 0.5
+      # Far away the beams fall between columns of the wall: an empty stretch this narrow
+      # (metres) between window columns does not end the window; a wider one (something in
+      # front hides the wall) does.
+      window_bridge_m: 0.3
+      # A pane more than this share of which lies in the shadow of something standing in
+      # front (seen from the scanner) is no window: the wall is hidden there, not missing.
+      window_shadow: 0.3
     # Objects as they stand: what belongs together, their classes, their hazards.
     objects:
       # Returns this near the sensor's foot (metres) are its stand and the user's feet.

@@ -58,6 +58,73 @@ def _line(xy: np.ndarray) -> tuple[np.ndarray, float]:
     return normal, offset
 
 
+class _Shadow:
+    """The nearest return's distance along the floor in each direction from the scanner
+    (half-degree bins), below and above a metre (up to head height): what stands in front of
+    a wall there, and whether it is tall (a table hides the wall's foot, not the wall)."""
+
+    BIN_DEG = 0.5
+    BANDS = ((0.2, 1.0), (1.0, 1.8))
+
+    def __init__(self, user_points: np.ndarray):
+        self.near = np.full((len(self.BANDS), int(360 / self.BIN_DEG)), np.inf)
+        for k, (z0, z1) in enumerate(self.BANDS):
+            xy = user_points[(user_points[:, 2] > z0) & (user_points[:, 2] < z1), :2]
+            np.minimum.at(self.near[k], self._bins(xy), np.hypot(xy[:, 0], xy[:, 1]))
+
+    def _bins(self, xy: np.ndarray) -> np.ndarray:
+        az = np.degrees(np.arctan2(xy[:, 1], xy[:, 0])) % 360.0
+        return np.minimum((az / self.BIN_DEG).astype(np.int64), self.near.shape[1] - 1)
+
+    def hidden(self, xy: np.ndarray, margin: float = 0.3) -> np.ndarray:
+        """Whether the floor-plan points ``(N, 2)`` lie behind something nearer, below and
+        above a metre."""
+        b = self._bins(xy)
+        near = np.minimum(self.near[:, b], self.near[:, (b + 1) % self.near.shape[1]])
+        return (near < np.hypot(xy[:, 0], xy[:, 1]) - margin).all(axis=0)
+
+
+def _join_hidden(runs: list[tuple[float, float, np.ndarray]], normal: np.ndarray,
+                 offset: float, direction: np.ndarray,
+                 shadow: _Shadow) -> list[tuple[float, float, np.ndarray]]:
+    """Join consecutive runs of one wall line whose gap lies hidden (most of it behind
+    something nearer: a partition, a wardrobe): the wall goes on behind it."""
+    out = [runs[0]]
+    for s0, s1, run in runs[1:]:
+        p0, p1, prev = out[-1]
+        ss = np.arange(p1 + 0.05, s0, 0.1)
+        xy = -offset * normal + ss[:, None] * direction
+        if len(ss) and float(np.mean(shadow.hidden(xy))) >= 0.8:
+            out[-1] = (p0, s1, np.concatenate([prev, run]))
+        else:
+            out.append((s0, s1, run))
+    return out
+
+
+def _crossings(xy: np.ndarray, normal: np.ndarray, offset: float,
+               direction: np.ndarray) -> np.ndarray:
+    """Sorted positions along a wall's line where the beams to the returns beyond it crossed
+    it (the scanner stands at the origin, ``offset`` in front of the line)."""
+    d = xy @ normal + offset
+    beyond = d < -0.1
+    t = offset / (offset - d[beyond])
+    return np.sort(t * (xy[beyond] @ direction))
+
+
+def _solid_length(ss: np.ndarray, crossing: np.ndarray, cfg: AnalysisConfig) -> float:
+    """The longest stretch of a wall's sorted positions ``ss`` that no gap the beams went
+    through breaks: a gap wider than ``cfg.wall_through_gap_m`` with at least
+    ``cfg.wall_through_returns`` returns seen through it (between columns standing in a
+    row), not one in the sampling or one with a lintel over it (a door)."""
+    gaps = np.flatnonzero(np.diff(ss) > cfg.wall_through_gap_m)
+    inside = np.searchsorted(crossing, ss[gaps + 1] - 0.05) \
+        - np.searchsorted(crossing, ss[gaps] + 0.05)
+    cuts = gaps[inside >= cfg.wall_through_returns]
+    starts = np.r_[0, cuts + 1]
+    ends = np.r_[cuts, len(ss) - 1]
+    return float(np.max(ss[ends] - ss[starts]))
+
+
 def merge_parallel(lines: list[tuple[np.ndarray, float, float, float]],
                    cfg: AnalysisConfig) -> list[int]:
     """Which group each vertical plane belongs to: planes nearly parallel
@@ -124,6 +191,7 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
     group = [g if tall[k] and tall[g] else k
              for k, g in enumerate(merge_parallel(lines, cfg))]
     walls = []
+    shadow: _Shadow | None = None
     for g in sorted(set(group)):
         members = sorted((k for k in range(len(group)) if group[k] == g),
                          key=lambda k: -len(plane_inliers[k]))
@@ -137,12 +205,24 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
                 normal, offset = _line(pts[face, :2])
         direction = np.array([-normal[1], normal[0]])
         s = pts[:, :2] @ direction
-        for s0, s1, run in _runs(s, cfg.wall_split_gap_m):
+        crossing: np.ndarray | None = None
+        runs = _runs(s, cfg.wall_split_gap_m)
+        if len(runs) > 1:
+            if shadow is None:
+                shadow = _Shadow(user_points)
+            runs = _join_hidden(runs, normal, offset, direction, shadow)
+        for s0, s1, run in runs:
             if s1 - s0 < cfg.wall_min_length_m:
                 continue
             top = float(np.percentile(pts[run, 2], 99))
             if top < min_top:
                 continue
+            ss = s[run]                         # sorted: runs keep the order of s
+            if (np.diff(ss) > cfg.wall_through_gap_m).any():
+                if crossing is None:
+                    crossing = _crossings(user_points[:, :2], normal, offset, direction)
+                if _solid_length(ss, crossing, cfg) < cfg.wall_min_length_m:
+                    continue                    # columns in a row, not a wall
             walls.append(WallSegment(pids[0], normal, offset, direction, s0, s1, top, pids))
     walls.sort(key=lambda w: float(np.hypot(*nearest_on_segment(w.start, w.end))))
     return walls

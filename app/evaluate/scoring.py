@@ -7,6 +7,9 @@ Matching rules (also printed by ``guidedog evaluate --help``):
 - walls: a true wall whose part the scanner sees is at least 1 metre long is found when a found
   wall lies along it: both found endpoints within 0.2 metres of the true wall's line,
   directions within 5 degrees, and the found segment covering at least half of the seen part.
+  The true walls are the room's outline and any wall between rooms built of boxes labelled
+  wall (by its face toward the scanner); a box of it raised off the floor tops a doorway, a
+  true open door.
 - doors, windows: found when a found one's centre is within 0.5 metres of the true centre;
   a door's state is right when it equals the true state. Only those the sensor reaches are
   scored (ideal returns on or through them); a found one at an unseen one is not false.

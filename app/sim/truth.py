@@ -39,6 +39,9 @@ OBJECT_LIKE = ("box", "bin", "chair", "table", "desk", "sofa", "cupboard", "shel
 # up to OVERHANG_MAX_M: a walking person's head and chest meet it, their feet do not
 OVERHANG_MIN_M = 0.3
 OVERHANG_MAX_M = 2.0
+# a door or a window is scored when at least this share of it is in the scanner's sight (the
+# rest hidden behind furniture, a column, a person): a third, enough to tell it is there
+IN_SIGHT = 1 / 3
 
 
 class TruthFrame:
@@ -116,6 +119,56 @@ def _opening_seen(hits: np.ndarray, a: np.ndarray, u: np.ndarray, at: float, wid
     return bool(np.count_nonzero(near) >= 5)
 
 
+def _in_sight(sim: Simulator, a: np.ndarray, u: np.ndarray, at: float, width: float,
+              z0: float, z1: float, instance: str | None = None) -> float:
+    """The share of a door's or a window's area (points 5 centimetres inside its edges, on the
+    wall's face) in the scanner's line of sight: the first surface toward it lies at the face
+    or behind it (a leaf in its frame, the space beyond; glass passes), or is its own part
+    (an open leaf turned into the room)."""
+    ss, zz = np.meshgrid(np.linspace(at - width / 2 + 0.05, at + width / 2 - 0.05, 7),
+                         np.linspace(z0 + 0.05, z1 - 0.05, 7))
+    xy = a + ss.reshape(-1, 1) * u
+    world = np.column_stack([xy, zz.ravel()])
+    rot, trans = pose_matrix(sim.pose)
+    rel = (world - trans) @ rot                     # the sensor frame
+    dist = np.linalg.norm(rel, axis=1)
+    r, part = sim.cast(np.zeros_like(rel), rel / dist[:, None])
+    clear = r >= dist - 0.02
+    if instance is not None:
+        clear |= sim.instances[part] == instance
+    return float(np.mean(clear))
+
+
+def _partitions(scene: Any) -> list[dict[str, Any]]:
+    """The walls between rooms that a scene builds of boxes labelled ``wall`` (``extra``), in
+    world coordinates: per run of boxes along one line its axis (0: the wall runs along y, at
+    x = ``line``; 1: along x), ``line``, ``thickness``, extent ``lo .. hi``, the boxes'
+    indices and its doorways ``(centre, width, height)``: a box raised off the floor is a
+    lintel over one."""
+    boxes = []
+    for k, e in enumerate(scene.extra):
+        if e.label != "wall" or round(e.yaw) % 90 != 0 or e.size[2] <= 0:
+            continue
+        sx, sy = (e.size[0], e.size[1]) if round(e.yaw) % 180 == 0 else (e.size[1], e.size[0])
+        axis = 0 if sx <= sy else 1                 # 0: thin in x, the wall runs along y
+        line, along = (e.center[0], e.center[1]) if axis == 0 else (e.center[1], e.center[0])
+        half = max(sx, sy) / 2
+        boxes.append((axis, round(line, 2), along - half, along + half, min(sx, sy),
+                      e.center[2] - e.size[2] / 2, k))
+    groups: list[dict[str, Any]] = []
+    for axis, line, lo, hi, thick, bottom, k in sorted(boxes):
+        g = groups[-1] if groups else None
+        if g is None or (g["axis"], g["line"]) != (axis, line) or lo > g["hi"] + 0.05:
+            g = {"axis": axis, "line": line, "thickness": thick, "lo": lo, "hi": hi,
+                 "boxes": [], "doorways": []}
+            groups.append(g)
+        g["hi"] = max(g["hi"], hi)
+        g["boxes"].append(k)
+        if bottom >= 0.5:
+            g["doorways"].append(((lo + hi) / 2, hi - lo, bottom))
+    return groups
+
+
 def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
     """The scene's true walls, doors, windows, hazards, objects, floor and floor map.
 
@@ -149,17 +202,48 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
                 item["visible"] = {"start": [_r(v) for v in va], "end": [_r(v) for v in vb],
                                    "length": _r(hi - lo)}
             walls.append(item)
-            for op in (o for o in scene.openings if o.wall == w):
+            on_wall = sorted((o for o in scene.openings if o.wall == w), key=lambda o: o.at)
+            for k, op in enumerate(on_wall):        # k: the opening's part, as meshes names it
                 c = frame.xy(a + u * op.at)
+                z0, z1 = (0.0, op.height) if op.type == "door" else (op.sill, op.top)
+                seen = _opening_seen(hits, a, u, op.at, op.width, z1) and _in_sight(
+                    sim, a, u, op.at, op.width, z0, z1, f"{op.type}-{w}-{k}") >= IN_SIGHT
                 item = {"wall": f"wall-{w + 1}", "center": [_r(c[0]), _r(c[1])],
-                        "width": op.width, **placed(c),
-                        "seen": _opening_seen(hits, a, u, op.at, op.width,
-                                              op.height if op.type == "door" else op.top)}
+                        "width": op.width, **placed(c), "seen": seen}
                 if op.type == "door":
                     doors.append({**item, "id": f"door-{len(doors) + 1}", "state": op.state})
                 else:
                     windows.append({**item, "id": f"window-{len(windows) + 1}",
                                     "sill_height": op.sill})
+    # a wall between two rooms (boxes labelled wall), by the face toward the scanner, and the
+    # doorways in it: real walls and doors, found or missed like those of the outline
+    for g in _partitions(scene):
+        axis, side = g["axis"], 1.0 if pose.position[g["axis"]] >= g["line"] else -1.0
+        face = g["line"] + side * g["thickness"] / 2
+        u = np.array([0.0, 1.0]) if axis == 0 else np.array([1.0, 0.0])
+        a = np.array([face, g["lo"]]) if axis == 0 else np.array([g["lo"], face])
+        length = g["hi"] - g["lo"]
+        ua, ub = frame.xy(a), frame.xy(a + u * length)
+        wall_id = f"wall-{len(walls) + 1}"
+        item = {"id": wall_id, "start": [_r(v) for v in ua], "end": [_r(v) for v in ub],
+                "length": _r(length), **placed(nearest_on_segment(ua, ub))}
+        on = np.isin(instance, [f"extra-{k}" for k in g["boxes"]]) \
+            & (np.abs(hits[:, axis] - face) < 0.02)
+        s = (hits[on, :2] - a) @ u
+        if len(s):
+            lo, hi = float(s.min()), float(s.max())
+            va, vb = frame.xy(a + u * lo), frame.xy(a + u * hi)
+            item["visible"] = {"start": [_r(v) for v in va], "end": [_r(v) for v in vb],
+                               "length": _r(hi - lo)}
+        walls.append(item)
+        for centre, width, height in g["doorways"]:
+            c = frame.xy(a + u * (centre - g["lo"]))
+            doors.append({"wall": wall_id, "center": [_r(c[0]), _r(c[1])], "width": _r(width),
+                          **placed(c), "seen": _opening_seen(hits, a, u, centre - g["lo"],
+                                                             width, height)
+                          and _in_sight(sim, a, u, centre - g["lo"], width, 0.0,
+                                        height) >= IN_SIGHT,
+                          "id": f"door-{len(doors) + 1}", "state": "open"})
     hazards: list[dict[str, Any]] = []
     for f in scene.floor:
         h = _hazard_of(f, frame)

@@ -24,10 +24,7 @@ from app.understanding.regions import ZBuffer, zbuffer
 
 BIN_M = 0.05
 DENSE = 0.6                 # share of wall seen on each side of an opening
-WINDOW_WIDTH = (0.4, 3.5)
 DOOR_TOP_M = 1.8
-MIN_SILL_M = 0.3
-MIN_PANE_M = 0.5
 FACE_FIT_M = 0.025          # the face is refit on the returns this close to its first fit
 
 
@@ -86,7 +83,6 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         seen_bins = (n > 0).reshape(nb, 30)[:, gap_rows].sum(axis=1)
         recessed = behind[:, gap_rows].sum(axis=1)
         door_col |= (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
-        low_wall = occ[:, 1:9].any(axis=1)          # some wall below a sill
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
         crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m)
@@ -121,22 +117,25 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if all(cand[0] > k[1] + 0.15 or cand[1] < k[0] - 0.15 for k in kept):
                 kept.append(cand)
         doors += [c[3] for c in kept]
-        # windows: wall below a sill, then nothing for at least MIN_PANE_M
-        win_col = np.zeros(nb, dtype=bool)
-        sill = np.full(nb, np.nan)
-        for c in np.flatnonzero(low_wall & ~door_col):
-            filled = np.flatnonzero(occ[c, 1:])
-            gaps = np.flatnonzero(np.diff(filled) > MIN_PANE_M * 10)
-            if len(gaps):
-                bottom = (filled[gaps[0]] + 2) * 0.1
-                if bottom >= MIN_SILL_M:
-                    win_col[c] = True
-                    sill[c] = bottom
-        # far away the beams fall between some columns: an empty column between window
-        # columns does not end the window
+        # windows: wall below a sill, then nothing for at least min_pane_m; far away the
+        # beams fall between some columns, so a column takes in its neighbours' wall
+        occ_s = _spread(occ)
+        sill = _sills(occ_s, p)
+        door_s = (occ_s[:, gap_rows].sum(axis=1) <= 2) & ~filled
+        win_col = occ_s[:, 1:9].any(axis=1) & ~door_s & ~door_col & ~np.isnan(sill)
+        # an empty stretch no wider than window_bridge_m between window columns (beams that
+        # fell between them) does not end the window; a wider one (something in front hides
+        # the wall there) does
         empty = ~(n > 0).reshape(nb, 30)[:, 1:19].any(axis=1)
+        bridge = np.zeros(nb, dtype=bool)
+        for e0, e1 in _runs(empty):
+            bridge[e0:e1] = (e1 - e0) * BIN_M <= p.window_bridge_m
+        # where the things standing before the wall cast their shadows on it, seen from the
+        # scanner: no window can be told there (a lamp's shade leaves a hole above it)
+        front = (d > 0.1) & (d < w.offset - 0.3)
+        shadow = _bins_of(_along_beams(w, pts[near][front], zbuf.height), lo, nb)
         panes: list[list[float]] = []
-        for a0, a1 in _runs(win_col | empty):
+        for a0, a1 in _runs(win_col | bridge):
             if win_col[a0:a1].mean() < 0.5:
                 continue
             while a0 < a1 and not win_col[a0]:
@@ -144,14 +143,16 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             while a1 > a0 and not win_col[a1 - 1]:
                 a1 -= 1
             width = (a1 - a0) * BIN_M
-            if not WINDOW_WIDTH[0] <= width <= WINDOW_WIDTH[1]:
+            if not p.window_width_min_m <= width <= p.window_width_max_m:
                 continue
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
             if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
                 continue
             height = float(np.nanmedian(sill[a0:a1]))
+            rows = slice(int(round(height * 10)), int(round((height + p.min_pane_m) * 10)))
             if not _framed(seen, a0, a1, zbuf, w, lo) or _through(zbuf, w, s0, s1, height + 0.1,
-                                                      height + MIN_PANE_M) < 0.6:
+                                                      height + p.min_pane_m) < 0.6 \
+                    or shadow[a0:a1, rows].mean() > p.window_shadow:
                 continue
             panes.append([s0, s1, height])
         # one window seen in pieces (something in front hides a part) is one window
@@ -164,7 +165,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             else:
                 merged.append(list(pane))
         for s0, s1, height in merged:
-            if s1 - s0 <= WINDOW_WIDTH[1]:
+            if s1 - s0 <= p.window_width_max_m:
                 windows.append(_item(w, (s0 + s1) / 2, s1 - s0, wall_id,
                                      sill_height=round(height, 2)))
     for kind, items in (("door", doors), ("window", windows)):
@@ -173,6 +174,30 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             it["id"] = f"{kind}-{i}"
     a.model["doors"] = doors
     a.model["windows"] = windows
+
+
+def _spread(occ: np.ndarray) -> np.ndarray:
+    """The (column, height) wall bins with each column's neighbours taken in."""
+    out = occ.copy()
+    out[1:] |= occ[:-1]
+    out[:-1] |= occ[1:]
+    return out
+
+
+def _sills(occ: np.ndarray, p: OpeningParams) -> np.ndarray:
+    """Per column, the height of a window's sill: the top of the wall below the first stretch
+    of at least ``min_pane_m`` with no wall that has wall above it again, when at least
+    ``min_sill_m`` high (NaN: none)."""
+    filled = occ[:, 1:]                             # from 0.1 metres up, in 0.1 metre rows
+    rows = filled.shape[1]
+    idx = np.where(filled, np.arange(rows), rows)
+    # the next wall row above each row
+    after = np.minimum.accumulate(idx[:, ::-1], axis=1)[:, ::-1]
+    nxt = np.concatenate([after[:, 1:], np.full((len(occ), 1), rows)], axis=1)
+    pane = filled & (nxt - np.arange(rows) > p.min_pane_m * 10 + 1e-9) & (nxt < rows)
+    first = np.argmax(pane, axis=1)
+    bottom = (first + 2) * 0.1
+    return np.where(pane.any(axis=1) & (bottom >= p.min_sill_m - 1e-9), bottom, np.nan)
 
 
 def _item(w: WallSegment, s: float, width: float, wall_id: str, **extra: Any) -> dict:
@@ -255,6 +280,29 @@ def _in_plane(d: np.ndarray, p: OpeningParams) -> float:
         return p.in_plane_m
     spread = 1.4826 * float(np.median(np.abs(d[near])))
     return float(np.clip(2.0 * spread, p.in_plane_m, p.in_plane_max_m))
+
+
+def _along_beams(w: WallSegment, pts: np.ndarray, height: float) -> np.ndarray:
+    """Where the beams to the returns ``pts`` in front of the wall would have met it, went
+    they on: ``(K, 2)`` position along the wall and height (their shadows on it)."""
+    d = pts[:, :2] @ w.normal + w.offset
+    t = w.offset / (w.offset - d)                   # beyond 1: the wall lies farther on
+    return np.column_stack([t * (pts[:, :2] @ w.direction), height + t * (pts[:, 2] - height)])
+
+
+def _bins_of(sz: np.ndarray, lo: float, nb: int) -> np.ndarray:
+    """The (column, height) bins of a wall's layout that positions ``sz`` fall in, each with
+    its neighbours (the returns are voxel centroids, sparser than the bins near the
+    scanner)."""
+    col = np.floor((sz[:, 0] - lo) / BIN_M).astype(int)
+    row = np.floor(sz[:, 1] / 0.1).astype(int)
+    ok = (col >= 0) & (col < nb) & (row >= 0) & (row < 30)
+    hit = np.zeros((nb, 30), dtype=bool)
+    hit[col[ok], row[ok]] = True
+    out = _spread(hit)
+    out[:, 1:] |= hit[:, :-1]
+    out[:, :-1] |= hit[:, 1:]
+    return out
 
 
 def beam_crossings(w: WallSegment, pts: np.ndarray, height: float,

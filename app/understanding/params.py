@@ -67,6 +67,12 @@ class OpeningParams:
     min_beyond: int = _rng(1, 10000)               # ... or this many returns beyond it ...
     min_beyond_span_m: float = _rng(0, 3)          # ... reached through this much of its height
     hidden_share: float = _rng(0, 1)               # share hidden below: a possible door
+    window_width_min_m: float = _rng(0.1, 5)       # a window is at least this wide ...
+    window_width_max_m: float = _rng(0.1, 10)      # ... and at most this wide
+    min_sill_m: float = _rng(0, 2)                 # its sill is at least this high ...
+    min_pane_m: float = _rng(0.1, 3)               # ... its pane at least this tall
+    window_bridge_m: float = _rng(0, 2)            # a gap in the columns this narrow: bridged
+    window_shadow: float = _rng(0, 1)              # a pane shadowed more than this: no window
 
 
 @dataclass(frozen=True)

@@ -72,3 +72,35 @@ def test_a_gap_wider_than_the_split_gap_makes_two_walls(config):
     assert len(wall_segments(pts, idx, [0], 2.7, config.analysis)) == 2     # a 2 m gap
     wide = dataclasses.replace(config.analysis, wall_split_gap_m=2.5)
     assert len(wall_segments(pts, idx, [0], 2.7, wide)) == 1
+
+
+def _beyond(x: float, y0: float, y1: float, n: int = 300) -> np.ndarray:
+    """Returns on a far wall at ``x``, seen between ``y0`` and ``y1``."""
+    rng = np.random.default_rng(5)
+    return np.column_stack([np.full(n, x), rng.uniform(y0, y1, n), rng.uniform(0.0, 2.6, n)])
+
+
+def test_columns_in_a_row_are_no_wall(config):
+    # two 0.4 m column faces on one line, 1.2 m apart, the beams going through between them
+    # to a far wall: no wall; the same faces with nothing seen between (the beams fell
+    # between them) stay a wall
+    faces = np.vstack([_strip(2.0, -1.0, -0.6, n=200), _strip(2.0, 0.6, 1.0, n=200)])
+    idx = [np.arange(400)]
+    through = np.vstack([faces, _beyond(5.0, -1.0, 1.0)])
+    assert wall_segments(through, idx, [0], 2.7, config.analysis) == []
+    assert len(wall_segments(faces, idx, [0], 2.7, config.analysis)) == 1
+
+
+def test_a_wall_goes_on_behind_what_hides_it(config):
+    # one wall line seen in two pieces 2 m apart: behind a tall cupboard in front of the gap
+    # it is one wall; with nothing in front (a real gap) two
+    wall = np.vstack([_strip(3.0, -3.0, -1.0), _strip(3.0, 1.0, 3.0)])
+    rng = np.random.default_rng(7)
+    cupboard = np.column_stack([np.full(600, 1.5), rng.uniform(-0.6, 0.6, 600),
+                                rng.uniform(0.0, 2.0, 600)])
+    idx = [np.arange(800)]
+    (one,) = wall_segments(np.vstack([wall, cupboard]), idx, [0], 2.7, config.analysis)
+    assert one.s1 - one.s0 > 5.5
+    assert len(wall_segments(wall, idx, [0], 2.7, config.analysis)) == 2
+    low = cupboard[cupboard[:, 2] < 0.8]            # a low table hides only the wall's foot
+    assert len(wall_segments(np.vstack([wall, low]), idx, [0], 2.7, config.analysis)) == 2

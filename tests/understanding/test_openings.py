@@ -57,3 +57,35 @@ def test_a_gap_hidden_all_the_way_up_is_no_door():
 def test_a_wall_behind_a_tall_cupboard_has_no_door():
     cupboard = {"class": "cupboard", "position": [6.5, 3.0], "size": [1.0, 0.5, 1.9], "yaw": 90}
     assert model_of(objects=[cupboard])["doors"] == []
+
+
+def _column(*walls: tuple[float, float]) -> np.ndarray:
+    """One layout column's 30 height bins (0.1 m) with wall between the given heights."""
+    rows = (np.arange(30) + 0.5) * 0.1
+    return np.any([(rows > z0) & (rows < z1) for z0, z1 in walls], axis=0)
+
+
+def test_a_sill_is_the_top_of_the_wall_below_a_pane_with_wall_above(config):
+    p = detector_params(config.analysis).openings
+    occ = np.array([_column((0, 0.8), (1.6, 2.9)),      # a window: sill at 0.8 m
+                    _column((0, 0.2), (1.3, 2.9)),      # a low sill: 0.2 m
+                    _column((2.0, 2.9)),                # a door: no wall below
+                    _column((0, 0.8), (1.1, 2.9)),      # a gap of 0.3 m: no pane
+                    _column((0, 0.8))])                 # no wall above again: no window
+    sills = openings._sills(occ, p)
+    assert np.allclose(sills[:2], [0.8, 0.2]) and np.isnan(sills[2:]).all()
+
+
+def test_a_column_takes_in_its_neighbours_wall():
+    occ = np.zeros((5, 30), dtype=bool)
+    occ[2, 5] = True
+    spread = openings._spread(occ)
+    assert spread[1:4, 5].all() and spread.sum() == 3
+
+
+def test_what_stands_before_a_wall_shadows_it_farther_along_the_beams():
+    w = WallSegment(0, np.array([-1.0, 0.0]), 3.0, np.array([0.0, -1.0]), -2.0, 2.0, 2.6)
+    # the scanner 0.75 m up, 3 m before the wall x = 3; a lamp's shade at x = 1.5, 1.5 m up
+    shade = np.array([[1.5, -0.5, 1.5]])
+    (sz,) = openings._along_beams(w, shade, 0.75)
+    assert np.allclose(sz, [1.0, 2.25])             # twice as far: s = 1, z = 0.75 + 2 * 0.75
