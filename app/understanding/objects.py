@@ -39,7 +39,8 @@ class Shape:
     height; ``tall_along`` and ``tall_across`` how much of its length and width the returns
     above ``tall_part_m`` span (a headboard spans a bed's width at one end, a sofa's back
     its length); ``legs``: a top found joined to its legs; ``mid_cover`` how much of its
-    length the returns between foot and top cover."""
+    length the returns between foot and top cover; ``table_top``: a table's or a desk's top
+    found, with the chairs against it split off."""
 
     length: float
     width: float
@@ -59,6 +60,7 @@ class Shape:
     tall_across: float = 0.0
     legs: bool = False
     mid_cover: float = 0.0
+    table_top: bool = False
 
 
 def _pct(x: np.ndarray, qs: list[float], is_sorted: bool = False) -> np.ndarray:
@@ -227,6 +229,8 @@ def classify(s: Shape, planar: bool = False,
     L, W, H = s.length, s.width, s.height
     if s.legs:
         return "table", 0.6           # a top on its legs, seen in pieces
+    if s.table_top:                   # a top with chairs against it
+        return ("desk", 0.55) if _desk_like(s) else ("table", 0.6)
     if H >= 1.9 and L <= 0.3:
         return "pole", 0.8
     if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
@@ -263,7 +267,7 @@ def classify(s: Shape, planar: bool = False,
     if 0.35 <= H <= 0.6 and L >= 0.7 and W <= 0.5:
         return "bench", 0.6
     if 0.35 <= H < 0.85 and L >= 0.5:
-        if s.mid_share >= 0.4 and H >= 0.6:
+        if H >= 0.6 and _desk_like(s):
             return "desk", 0.55
         return "table", 0.65
     if H <= 0.8 and L <= 0.5 and (s.round or s.top_share < 0.5) and H >= 0.3:
@@ -271,6 +275,12 @@ def classify(s: Shape, planar: bool = False,
     if H <= 0.75 and L <= 1.0:
         return "box", 0.55
     return "unknown", 0.3
+
+
+def _desk_like(s: Shape) -> bool:
+    """A desk's side and modesty panels: many returns between its foot and its top, or
+    panels all along its length (a table stands on legs)."""
+    return s.mid_share >= 0.4 or (s.mid_cover >= 0.9 and s.mid_share >= 0.28)
 
 
 def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
@@ -302,13 +312,16 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
                 shape = replace(shape, bottom=0.0)   # its foot is hidden, not known to hang
             planar = float(np.mean(obj_plane[sel] >= 0)) >= 0.5
             parts = _off_the_top(members, shape, p)          # a table and its chairs
-            if len(parts) == 1:
+            table = len(parts) > 1
+            if not table:
                 parts = _overhanging(members, shape, p, a)   # a sign on its pole
             if len(parts) == 1:
                 parts = _side_by_side(members, shape, p)     # shelves side by side
             for part in parts:
                 part_shape = shape if part is members else \
                     shape_of(part, legs=part is parts[0] and shape.legs, tall_m=p.tall_part_m)
+                if table and part is parts[0]:
+                    part_shape = replace(part_shape, table_top=True)
                 item, hz = _object_item(part, part_shape, p, planar)
                 if item is not None:
                     items.append(item)
@@ -487,8 +500,9 @@ CHAIR_MIN_M = 0.2            # a piece so split off is at least this long ...
 CHAIR_MAX_M = 0.8            # ... and at most this long (a chair)
 TOP_LOWEST_M = 0.65          # a table or a desk top is this high (a bed, a side table lower) ...
 TOP_HIGHEST_M = 0.85         # ... to this high (a chair's back is higher)
-TOP_MIN_CELLS = 100          # a top covers this many cells (a quarter of a square metre) ...
+TOP_MIN_CELLS = 40           # a top covers this many cells (a tenth of a square metre) ...
 TOP_MIN_WIDTH_M = 0.4        # ... and is this wide at least
+TOP_SHARE = 0.2              # ... and this share of the cells of all it is joined to
 
 
 def _off_the_top(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndarray]:
@@ -515,7 +529,7 @@ def _off_the_top(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndar
     hist = np.bincount(((reach[band] - TOP_LOWEST_M) / 0.02).astype(np.int64))
     h = TOP_LOWEST_M + (int(np.argmax(hist)) + 0.5) * 0.02    # the top's height
     top = np.abs(reach - h) <= TOP_BAND_M
-    if top.sum() < TOP_MIN_CELLS or top.sum() < 0.5 * n:
+    if top.sum() < TOP_MIN_CELLS or top.sum() < TOP_SHARE * n:
         return [members]
     _, length, width, _ = _rectangle(cells.rc[top] * CELL_M)
     if width < TOP_MIN_WIDTH_M:
