@@ -145,16 +145,6 @@ analysis:
   # Forward in the sensor's frame, as --forward: ahead is its projection on the floor;
   # [0, 0, 0]: not given (the source's own, else the sensor's x axis).
   forward: [0.0, 0.0, 0.0]
-  # Seed of RANSAC and of the simulator's noise: the same input gives the same model.
-  seed: 0
-  # Threads for Open3D (0: all cores).
-  threads: 0
-  # Gravity (pointing down) in the sensor's frame, for every cloud analysed, as --gravity;
-  # [0, 0, 0]: not given (a scene or the scanner's mount gives its own; else "up" above).
-  gravity: [0.0, 0.0, 0.0]
-  # Forward in the sensor's frame, as --forward: ahead is its projection on the floor;
-  # [0, 0, 0]: not given (the source's own, else the sensor's x axis).
-  forward: [0.0, 0.0, 0.0]
   # The detectors' thresholds, one group per detector (app/understanding/params.py); each
   # name ends in its unit: _m metres, _m2 square metres, _deg degrees, _cells floor-map cells.
   detectors:
