@@ -63,8 +63,8 @@ def true_map(walker: Walker, like: FloorMap) -> FloorMap:
 
     A cell is an obstacle where the walker's rays meet something from ankle to head height
     (short horizontal rays four ways at every collision height, and a vertical ray down from
-    head height), or where the floor drops (a fall region, or more than a fall's drop below
-    the start); every other cell is floor.
+    head height), or where the floor drops (a fall region, or a cell more than a fall's drop
+    below a neighbour); every other cell is floor.
     """
     from app.console.walk import RAY_HEIGHTS_M
 
@@ -90,7 +90,14 @@ def true_map(walker: Walker, like: FloorMap) -> FloorMap:
                        for i in part.tolist()])
     solid |= np.isfinite(ranges) & (HEAD_M - ranges >= LOW_HIT_M) & ~np.isin(labels,
                                                                             GROUND_LABELS)
-    drop = np.array([walker.floor_height(tuple(p)) < floor0 - FALL_DROP_M for p in world])
+    # a drop's edge: a cell more than a fall's drop below a neighbour (a sunken floor is
+    # entered by its ramp, not over its edge)
+    height = np.array([walker.floor_height(tuple(p)) for p in world]).reshape(like.shape)
+    pad = np.pad(height, 1, mode="edge")
+    rows, cols = like.shape
+    higher = np.max([pad[1 + dr:1 + dr + rows, 1 + dc:1 + dc + cols]
+                     for dr in (-1, 0, 1) for dc in (-1, 0, 1)], axis=0)
+    drop = (higher - height > FALL_DROP_M).ravel()
     for f in walker.sim.scene.floor:
         if f.type in FALL_REGIONS and f.region is not None:
             x0, y0, x1, y1 = f.region
