@@ -149,6 +149,7 @@ class ConsoleConfig:
     rate_step_wpm: int = _rng(1, 100)
     history_size: int = _rng(1, 100000)
     wrap_cue: Literal["words", "short"] = "words"
+    earcons: bool = False
 
 
 @dataclass(frozen=True)

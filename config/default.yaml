@@ -340,6 +340,11 @@ console:
   # Browsing past the last item wraps to the first: "words" says "No next hazard. Top",
   # "short" only "Top" (Shift: "Bottom").
   wrap_cue: words
+  # true: that cue is heard as a short tone (an 80 millisecond beep) instead of its words,
+  # through espeak-ng (and its WAV files); the words are still printed, and a speech backend
+  # that cannot play the tone (speech-dispatcher) says them. Off by default: the words are
+  # what users know.
+  earcons: false
   # The key map: key name -> action (an unknown action is an error at start, exit status 2).
   keys:
     s: scan

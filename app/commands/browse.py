@@ -39,8 +39,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
         0.
     """
     from app.console.announcer import print_line
-    from app.console.app import ConsoleApp
     from app.console.events import JsonlEventLog
+    from app.console.lines import LineConsole
     from app.console.session import build_session
     from app.sources import default_source
 
@@ -91,13 +91,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
             session.start()
             session.close("no terminal")
             return 0
-        if config.console.mode == "screen-reader":
-            # plain lines for the user's screen reader: no prompt redrawn, no escapes
-            from app.console.lines import LineConsole
-
-            reason = LineConsole(session).run()
-        else:
-            reason = ConsoleApp(session).run()
+        # plain lines, no escapes; a prompt drawn once a key (none for a screen reader)
+        reason = LineConsole(session, prompt=config.console.mode != "screen-reader").run()
         session.close(reason)
     finally:
         if sink is not None:

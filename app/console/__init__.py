@@ -1,7 +1,7 @@
 """The accessible console: browse an analysed scan by keys, hear and read it line by line.
 
-The logic (:class:`~app.console.session.ConsoleSession`) is separate from the thin
-prompt_toolkit front end (:class:`~app.console.app.ConsoleApp`), so trial scripts drive the
+The logic (:class:`~app.console.session.ConsoleSession`) is separate from the thin terminal
+front end (:class:`~app.console.lines.LineConsole`), so trial scripts drive the
 same code headless: build a session with :func:`~app.console.session.build_session`, feed it
 key names with ``handle_key``, and receive the trial-log events through ``on_event``.
 """

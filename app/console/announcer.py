@@ -13,7 +13,7 @@ import time
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 from app.speech import Priority, Speaker
 
@@ -44,8 +44,8 @@ class Announcement:
 def print_line(line: str) -> None:
     """The default printer: one line on the current ``sys.stdout``, flushed.
 
-    Looked up at call time, so a prompt_toolkit ``patch_stdout`` proxy puts the line above the
-    prompt.
+    Looked up at call time, so the front end's prompt line
+    (:func:`app.console.lines.prompted_stdout`) writes it over the prompt.
     """
     print(line, flush=True)
 
@@ -98,7 +98,7 @@ class Announcer:
 
     def announce_lines(self, lines: Sequence[str], priority: Priority = "browse", *,
                        remember: bool = True, still_true: Callable[[], bool] | None = None,
-                       tag: str = "") -> Announcement:
+                       tag: str = "", earcon: str = "", earcon_for: int = 0) -> Announcement:
         """Print several lines, each its own line, and say them as one utterance.
 
         One utterance, so that a later line cannot replace an earlier one in the speech queue
@@ -110,13 +110,21 @@ class Announcer:
             remember: keep it in the history.
             still_true: see :meth:`announce`.
             tag: what to call it (see :attr:`Announcement.tag`).
+            earcon: a short sound (:data:`app.speech.earcons.EARCONS`) said in place of the
+                first ``earcon_for`` lines when the speaker plays earcons: those lines are
+                printed and remembered, but the earcon is heard instead of their words (a
+                speaker that cannot play it says the words).
+            earcon_for: how many of the first lines the earcon stands for.
 
         Returns:
             The announcement.
         """
         lines = tuple(line for line in lines if line)
-        text = self._join.join(line.rstrip(".") for line in lines) if len(lines) > 1 else (
-            lines[0] if lines else "")
+        text = self._joined(lines)
+        spoken = text
+        cue = bool(earcon) and self.plays_earcons
+        if cue:
+            spoken = self._joined(lines[earcon_for:])
         item = Announcement(text, priority, self._clock(), lines, tag)
         with self._lock:
             if self._print:
@@ -124,13 +132,22 @@ class Announcer:
                     self._printer(line)
             if self._speak and text:
                 assert self.speaker is not None
-                if still_true is None:
-                    self.speaker.say(text, priority)
-                else:
-                    self.speaker.say(text, priority, still_true=still_true)
+                extra: dict[str, Any] = {"earcon": earcon} if cue else {}
+                if still_true is not None:
+                    extra["still_true"] = still_true
+                self.speaker.say(spoken, priority, **extra)
             if remember and text:
                 self.history.append(item)
         return item
+
+    def _joined(self, lines: Sequence[str]) -> str:
+        return self._join.join(line.rstrip(".") for line in lines) if len(lines) > 1 else (
+            lines[0] if lines else "")
+
+    @property
+    def plays_earcons(self) -> bool:
+        """What is spoken can have an earcon in it (a speaker that plays them)."""
+        return self._speak and bool(getattr(self.speaker, "plays_earcons", False))
 
     @property
     def last(self) -> Announcement | None:

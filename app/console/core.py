@@ -172,9 +172,11 @@ class SessionCore:
         self.announcer.announce(text, priority, still_true=still_true)
 
     def say_lines(self, lines: Sequence[str], priority: Priority = "browse", *,
-                  remember: bool = True) -> None:
-        """Announce several lines as one utterance."""
-        self.announcer.announce_lines(lines, priority, remember=remember)
+                  remember: bool = True, earcon: str = "", earcon_for: int = 0) -> None:
+        """Announce several lines as one utterance (the first ``earcon_for`` heard as the
+        earcon, see :meth:`~app.console.announcer.Announcer.announce_lines`)."""
+        self.announcer.announce_lines(lines, priority, remember=remember, earcon=earcon,
+                                      earcon_for=earcon_for)
 
     def key_label(self, name: str) -> str:
         """How a key is said: "h", "Shift h", "Enter", "Question mark"."""
@@ -333,11 +335,16 @@ class SessionCore:
         self.current_world = self.to_world(point) if point is not None else None
 
     def focus(self, item: dict[str, Any], index: int, total: int,
-              lead: Sequence[str] = ()) -> None:
-        """Select an item and say it ("Open door, 2 metres, 8 o'clock, 1 of 2")."""
+              lead: Sequence[str] = (), earcon: str = "") -> None:
+        """Select an item and say it ("Open door, 2 metres, 8 o'clock, 1 of 2"), after the
+        ``lead`` lines ("No next hazard", "Top"), heard as ``earcon`` when one is given and
+        the speaker plays it."""
         text = self.phraser.item(item, index, total)
         self.select(item)
-        self.say_lines([*lead, text]) if lead else self.say(text)
+        if lead:
+            self.say_lines([*lead, text], earcon=earcon, earcon_for=len(lead))
+        else:
+            self.say(text)
         self.emit("focus", item=item.get("id"), kind=item.get("kind"), text=text)
 
     def _keep_selection(self) -> None:

@@ -42,7 +42,7 @@ def step(s: SessionCore, key: str, items: list[dict[str, Any]], forward: bool,
     else:
         i = cur + (1 if forward else -1)
     s.cursor[key] = i
-    s.focus(items[i], i + 1, total, lead)
+    s.focus(items[i], i + 1, total, lead, "wrap" if s.config.console.earcons else "")
 
 
 def step_kind(s: SessionCore, kind: str, forward: bool) -> None:

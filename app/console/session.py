@@ -1,7 +1,7 @@
 """The console session: the core (:mod:`app.console.core`) with every action registered.
 
-:class:`ConsoleSession` is what both front ends drive: the prompt_toolkit application
-(:mod:`app.console.app`) or the plain line front end (:mod:`app.console.lines`) feeds it the
+:class:`ConsoleSession` is what the terminal front end drives: the plain line front end
+(:mod:`app.console.lines`, with a prompt unless in screen-reader mode) feeds it the
 keys the user presses, a trial runner feeds it the keys of a script. The actions live in
 their own modules and are registered by name (:mod:`app.console.actions`); importing this
 module registers them all, and :func:`build_session` checks the key map against them.

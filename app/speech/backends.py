@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import IO, Protocol
 
+from app.speech import earcons
 from app.speech.voices import VoiceProfile
 
 log = logging.getLogger("guidedog.speech")
@@ -41,6 +42,8 @@ class Utterance:
     priority: str
     voice: VoiceProfile
     seq: int = 0
+    earcon: str = ""
+    """A short sound to play before the text (:data:`app.speech.earcons.EARCONS`), or ""."""
 
 
 class Playback(Protocol):
@@ -209,6 +212,8 @@ class EspeakBackend:
     """
 
     name = "espeak"
+    earcons = True
+    """Plays an utterance's earcon first, as an SSML sound icon in its own audio stream."""
 
     def __init__(self, program: str = "espeak-ng", sink: str = "device") -> None:
         """Use ``program``.
@@ -221,11 +226,14 @@ class EspeakBackend:
         self.sink = sink
         self.no_sound = ""
         """espeak-ng's error once it could not open the sound device ("" until then)."""
+        self.earcon_files = earcons.EarconFiles()
 
-    def command(self, voice: VoiceProfile) -> list[str]:
-        """The command line: text comes on stdin, so it is never taken for an option."""
+    def command(self, voice: VoiceProfile, ssml: bool = False) -> list[str]:
+        """The command line: text comes on stdin, so it is never taken for an option
+        (``-m``: the text is SSML, for an earcon)."""
         out = ["--stdout"] if self.sink == "pipe" else []
-        return [self.program, *voice.espeak_args(), "-z", *out, "--stdin"]
+        return [self.program, *voice.espeak_args(), "-z", *(["-m"] if ssml else []), *out,
+                "--stdin"]
 
     def start(self, utterance: Utterance) -> Playback:
         """Start espeak-ng and hand it the text.
@@ -235,18 +243,27 @@ class EspeakBackend:
         """
         stdout = subprocess.PIPE if self.sink == "pipe" else subprocess.DEVNULL
         stderr = subprocess.DEVNULL if self.sink == "pipe" else subprocess.PIPE
-        proc = subprocess.Popen(self.command(utterance.voice), stdin=subprocess.PIPE,
-                                stdout=stdout, stderr=stderr)
+        text = espeak_text(utterance, self.earcon_files)
+        proc = subprocess.Popen(self.command(utterance.voice, text != utterance.text),
+                                stdin=subprocess.PIPE, stdout=stdout, stderr=stderr)
         assert proc.stdin is not None
         try:
-            proc.stdin.write(utterance.text.encode("utf-8") + b"\n")
+            proc.stdin.write(text.encode("utf-8") + b"\n")
             proc.stdin.close()
         except BrokenPipeError:
             pass
         return EspeakPlayback(proc, self)
 
     def close(self) -> None:
-        """Nothing held between utterances."""
+        """Remove the earcons' temporary WAV files."""
+        self.earcon_files.close()
+
+
+def espeak_text(utterance: Utterance, files: earcons.EarconFiles) -> str:
+    """What espeak-ng is given: the text, or SSML playing the utterance's earcon first."""
+    if utterance.earcon not in earcons.EARCONS:
+        return utterance.text
+    return earcons.ssml(utterance.text, files.path(utterance.earcon))
 
 
 @dataclass
@@ -261,6 +278,7 @@ class UtteranceRecord:
     end: float | None = None
     interrupted: bool = False
     wav: str | None = None
+    earcon: str = ""
 
 
 def estimate_duration_s(text: str, rate_wpm: int) -> float:
@@ -279,6 +297,8 @@ class RecordBackend:
     """
 
     name = "record"
+    earcons = True
+    """An earcon is recorded with the utterance and lasts its tone's length first."""
 
     def __init__(self, out_dir: Path | None = None,
                  clock: Callable[[], float] = time.monotonic) -> None:
@@ -298,12 +318,13 @@ class RecordBackend:
     def start(self, utterance: Utterance) -> Playback:
         """Record the start; the playback lasts the estimated spoken length."""
         record = self._begin(utterance)
-        return TimedPlayback(estimate_duration_s(utterance.text, utterance.voice.rate),
+        return TimedPlayback(earcons.duration_s(utterance.earcon)
+                             + estimate_duration_s(utterance.text, utterance.voice.rate),
                              lambda completed, _played: self._end(record, completed))
 
     def _begin(self, utterance: Utterance) -> UtteranceRecord:
         record = UtteranceRecord(utterance.seq, utterance.text, utterance.priority,
-                                 utterance.voice.name, self._clock())
+                                 utterance.voice.name, self._clock(), earcon=utterance.earcon)
         with self._lock:
             self.records.append(record)
         return record
@@ -347,20 +368,24 @@ class WavBackend(RecordBackend):
             log.info("espeak-to-wav: writing WAV files to %s", out_dir)
         super().__init__(out_dir, clock)
         self.program = program
+        self.earcon_files = earcons.EarconFiles()
 
     def close(self) -> None:
         """Records stay readable; a temporary folder of WAV files is removed (the WAVs are
         kept only in a folder that was given, ``speech.wav_dir``)."""
         if self.temporary and self.out_dir is not None:
             shutil.rmtree(self.out_dir, ignore_errors=True)
+        self.earcon_files.close()
 
     def start(self, utterance: Utterance) -> Playback:
         """Synthesise to WAV, then play it for its length."""
         assert self.out_dir is not None
         slug = re.sub(r"[^a-z0-9]+", "-", utterance.text.lower()).strip("-")[:40] or "blank"
         path = self.out_dir / f"{utterance.seq:04d}-{utterance.priority}-{slug}.wav"
-        subprocess.run([self.program, *utterance.voice.espeak_args(), "-z", "-w", str(path),
-                        "--stdin"], input=utterance.text.encode("utf-8"), check=True,
+        text = espeak_text(utterance, self.earcon_files)
+        ssml = ["-m"] if text != utterance.text else []
+        subprocess.run([self.program, *utterance.voice.espeak_args(), "-z", *ssml, "-w",
+                        str(path), "--stdin"], input=text.encode("utf-8"), check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with wave.open(str(path), "rb") as w:
             rate, frames = w.getframerate(), w.getnframes()

@@ -49,6 +49,7 @@ class Message:
         requested: the clock time of the request.
         seq: request order.
         interrupted: set when it was cut off while speaking.
+        earcon: a short sound played before the text (:mod:`app.speech.earcons`), or "".
     """
 
     text: str
@@ -58,6 +59,7 @@ class Message:
     requested: float = 0.0
     seq: int = 0
     interrupted: bool = field(default=False)
+    earcon: str = ""
 
     @property
     def key(self) -> tuple[str, str]:
@@ -98,8 +100,9 @@ class SpeechQueue:
         self._seq = itertools.count(1)
 
     def make(self, text: str, priority: Priority, still_true: Callable[[], bool] | None = None,
-             merge: bool | None = None) -> Message:
-        """A new message stamped with the clock and the next sequence number.
+             merge: bool | None = None, earcon: str = "") -> Message:
+        """A new message stamped with the clock and the next sequence number (and the
+        earcon to play before it, if any).
 
         Raises:
             ValueError: an unknown priority.
@@ -108,7 +111,7 @@ class SpeechQueue:
             raise ValueError(f"priority {priority!r}: expected one of " + ", ".join(PRIORITIES))
         return Message(text, priority, still_true,
                        priority != "browse" if merge is None else merge,
-                       self._clock(), next(self._seq))
+                       self._clock(), next(self._seq), earcon=earcon)
 
     def _is_repeat(self, msg: Message) -> bool:
         if not msg.merge:

@@ -102,13 +102,20 @@ class Speaker:
         """The voice profile in use."""
         return self._voice
 
+    @property
+    def plays_earcons(self) -> bool:
+        """The backend plays earcons (espeak-ng, its WAV files and the recorder do; speech-
+        dispatcher, text and none do not: words must stand in for them)."""
+        return bool(getattr(self.backend, "earcons", False))
+
     def set_voice(self, voice: VoiceProfile) -> None:
         """Speak the next utterances with ``voice`` (e.g. faster after ``+``)."""
         with self._cond:
             self._voice = voice
 
     def say(self, text: str, priority: Priority = "info", *,
-            still_true: Callable[[], bool] | None = None, merge: bool | None = None) -> bool:
+            still_true: Callable[[], bool] | None = None, merge: bool | None = None,
+            earcon: str = "") -> bool:
         """Queue a message; returns at once.
 
         Args:
@@ -116,6 +123,8 @@ class Speaker:
             priority: ``urgent``, ``warning``, ``info``, ``browse`` or ``progress``.
             still_true: asked just before speaking; false drops the message.
             merge: merge repeats within the merge window (default: yes, except browse).
+            earcon: a short sound played first (:data:`app.speech.earcons.EARCONS`), when
+                the backend :attr:`plays_earcons`; otherwise ignored.
 
         Returns:
             False when the message was merged with an earlier one (or the speaker is closed).
@@ -126,7 +135,7 @@ class Speaker:
         with self._cond:
             if self._closed:
                 return False
-            msg = self._queue.make(text, priority, still_true, merge)
+            msg = self._queue.make(text, priority, still_true, merge, earcon)
             outcome = self._queue.submit(msg)
             playback = self._playback if outcome.interrupt is not None else None
             self._cond.notify_all()
@@ -227,7 +236,8 @@ class Speaker:
     def _speak(self, msg: Message, voice: VoiceProfile) -> None:
         playback: Playback
         try:
-            playback = self.backend.start(Utterance(msg.text, msg.priority, voice, msg.seq))
+            playback = self.backend.start(Utterance(msg.text, msg.priority, voice, msg.seq,
+                                                    msg.earcon if self.plays_earcons else ""))
             failed = False
         except Exception as exc:  # a synthesiser that fails must not stop the program
             if not self._failed_once:

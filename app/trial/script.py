@@ -42,7 +42,7 @@ MAX_WAIT_S = 600.0        # a wait's timeout, like a pause, is at most ten minut
 SPEECH_BACKENDS = ("text", "espeak", "espeak-to-wav", "record", "speechd", "none")
 NAMED_KEYS = ("enter", "escape", "tab", "backspace", "space", "up", "down", "left", "right",
               "home", "end", "pageup", "pagedown", "delete", "c-c", "c-d")
-"""The console's names for keys that are not characters (``app.console.app.key_name``)."""
+"""The console's names for keys that are not characters (``app.console.lines.decode``)."""
 WAIT_EVENTS = ("quiet", "key", "speech", "speech_end", "speech_dropped", "said", "scan_start",
                "scan_done", "warning", "focus", "walk", "collision", "error", "guidance",
                "task_start", "task_done")

@@ -1,21 +1,20 @@
 """Fixtures of the console tests: hand-made scene models, a quick recording speech backend,
-and a harness that runs the real prompt_toolkit Application on a pipe input."""
+and a harness that runs the real terminal front end on a pipe: terminal bytes in."""
 
 from __future__ import annotations
 
+import io
 import math
+import os
 import threading
 import time
 from collections.abc import Callable, Iterator
 from typing import Any
 
 import pytest
-from prompt_toolkit.application import create_app_session
-from prompt_toolkit.input import create_pipe_input
-from prompt_toolkit.output import DummyOutput
 
 from app.config import load_config
-from app.console.app import ConsoleApp
+from app.console.lines import LineConsole
 from app.console.session import ConsoleSession, build_session
 from app.console.surveyors import ModelSurveyor, SourceSurveyor
 from app.speech import RecordBackend, Utterance
@@ -97,7 +96,8 @@ def wait_for(predicate: Callable[[], Any], timeout: float = TIMEOUT, what: str =
 
 
 class Harness:
-    """The real Application on a pipe input and DummyOutput, with a recording backend."""
+    """The real front end (:class:`LineConsole`, its prompt drawn into ``screen``) reading
+    terminal bytes from a pipe, with a recording backend."""
 
     def __init__(self, session: ConsoleSession, backend: QuickRecord, printed: list[str],
                  events: list[tuple[str, dict[str, Any]]]) -> None:
@@ -105,15 +105,21 @@ class Harness:
         self.backend = backend
         self.printed = printed
         self.events = events
-        self._pipe_cm = create_pipe_input()
-        self.pipe = self._pipe_cm.__enter__()
-        self.app = ConsoleApp(session, input=self.pipe, output=DummyOutput(), patch=False)
+        read, self._write = os.pipe()
+        self._read = os.fdopen(read, "rb", buffering=0)
+        self.screen = io.StringIO()
+        self.app = LineConsole(session, stdin=self._read,
+                               prompt=session.announcer.mode != "screen-reader",
+                               out=self.screen)
         self.reason: str | None = None
         self._thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self) -> None:
-        with create_app_session(input=self.pipe, output=DummyOutput()):
-            self.reason = self.app.run()
+        self.reason = self.app.run()
+
+    def send_text(self, text: str) -> None:
+        """Write bytes as a terminal would send them for ``text``."""
+        os.write(self._write, text.encode())
 
     def start(self, ready: str = "Ready") -> Harness:
         self._thread.start()
@@ -127,7 +133,7 @@ class Harness:
         """Send keys (names as in the key map); optionally wait until ``said`` is spoken."""
         start = len(self.backend.records)
         for key in keys:
-            self.pipe.send_text(KEYS.get(key, key))
+            self.send_text(KEYS.get(key, key))
             if key == "escape":
                 time.sleep(0.15)  # let the lone Escape be flushed before the next key
         if said is not None:
@@ -164,12 +170,14 @@ class Harness:
 
     def quit(self) -> None:
         if self._thread.is_alive():
-            self.pipe.send_text("\x03")  # Control-C quits in every state
+            self.send_text("\x03")  # Control-C quits in every state
             self._thread.join(TIMEOUT)
         assert not self._thread.is_alive(), "the application did not end"
         self.session.announcer.stop()  # the test is over: no need to hear the rest
         self.session.close(self.reason or "quit", wait_s=5.0)
-        self._pipe_cm.__exit__(None, None, None)
+        if not self._read.closed:
+            os.close(self._write)
+            self._read.close()
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""End to end: the real prompt_toolkit Application on a pipe input, speech recorded."""
+"""End to end: the real terminal front end on a pipe (terminal bytes in), speech recorded."""
 
 from __future__ import annotations
 

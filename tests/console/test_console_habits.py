@@ -17,6 +17,7 @@ from app.console.approach import ApproachTracker, floor_unseen, nearest_obstacle
 from app.console.session import build_session
 from app.console.surveyors import ModelSurveyor
 from app.errors import InputError
+from app.speech import RecordBackend
 from app.speech.queue import SpeechQueue
 
 
@@ -81,6 +82,39 @@ def test_the_short_wrap_cue_says_only_top(console_config, make_model):
     for _ in range(3):
         s.handle_key("d")
     assert printed[-2] == "Top" and "No next door" not in printed
+    s.close("test", wait_s=0)
+
+
+class NoEarcons(RecordBackend):
+    """A recorder that, like speech-dispatcher, cannot play an earcon."""
+
+    earcons = False
+
+
+@pytest.mark.parametrize(("backend", "heard_words"), [(RecordBackend, False),
+                                                       (NoEarcons, True)])
+def test_the_wrap_earcon_is_heard_instead_of_the_words_which_are_still_printed(
+        console_config, make_model, backend, heard_words):
+    cfg = dataclasses.replace(console_config, console=dataclasses.replace(
+        console_config.console, earcons=True))
+    printed: list[str] = []
+    record = backend()
+    s = build_session(cfg, surveyor=ModelSurveyor([make_model()]), printer=printed.append,
+                      backend=record)
+    s.start()
+    for _ in range(3):
+        s.handle_key("d")
+    assert printed[-3:-1] == ["No next door", "Top"] and printed[-1].endswith("1 of 2")
+    assert s.announcer.speaker is not None and s.announcer.speaker.wait_idle(30.0)
+    last = record.records[-1]
+    if heard_words:
+        assert last.text.startswith("No next door. Top. ") and last.earcon == ""
+    else:
+        assert last.text == printed[-1] and last.earcon == "wrap"
+    assert all(r.earcon == "" for r in record.records[:-1])  # only the wrap has the tone
+    s.handle_key("r")   # the repeat says the words: the history keeps them
+    assert printed[-3:-1] == ["No next door", "Top"]
+    assert s.announcer.last is not None and s.announcer.last.text.startswith("No next door")
     s.close("test", wait_s=0)
 
 

@@ -8,12 +8,9 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-from prompt_toolkit.key_binding.key_processor import KeyPress
-from prompt_toolkit.keys import Keys
 
 from app.console import browse
 from app.console.announcer import Announcer
-from app.console.app import key_name
 from app.console.events import JsonlEventLog
 from app.console.session import ConsoleSession, build_session
 from app.console.surveyors import ModelSurveyor
@@ -190,17 +187,6 @@ def test_browse_helpers(make_model):
     assert browse.step_index(None, 3, False) == 2 and browse.step_index(2, 3, True) == 0
     assert browse.matches(["Chair", "Table", "chair"], "CH") == [0, 2]
     assert browse.items_of(None, "wall") == [] and browse.ahead(None) == []
-
-
-def test_key_names_of_prompt_toolkit_presses():
-    assert key_name(KeyPress("h", "h")) == "h"
-    assert key_name(KeyPress("H", "H")) == "H"
-    assert key_name(KeyPress(" ", " ")) == "space"
-    assert key_name(KeyPress(Keys.ControlM, "\r")) == "enter"
-    assert key_name(KeyPress(Keys.Escape, "\x1b")) == "escape"
-    assert key_name(KeyPress(Keys.Up, "\x1b[A")) == "up"
-    assert key_name(KeyPress(Keys.ControlC, "\x03")) == "c-c"
-    assert key_name(KeyPress(Keys.CPRResponse, "\x1b[1;1R")) is None
 
 
 def test_every_default_action_has_words_in_every_catalogue(console_config):

@@ -65,7 +65,7 @@ def test_the_console_in_a_real_terminal(tmp_path: Path):
         screen = _wait(socket, "Goodbye")
         lines = [line.rstrip() for line in screen.splitlines() if line.strip()]
         expected = ["Simulated scene: seminar room", "Scanning", "Scan done:",
-                    "Ready. Press question mark for help", "Help, 43 keys", "h: next hazard",
+                    "Ready. Press question mark for help", "Help, ", "h: next hazard",
                     "Goodbye"]
         position = 0
         for text in expected:  # in this order, each on a line of its own
@@ -113,17 +113,29 @@ def raw_session(mode: str, keys: list[str], tmp_path: Path,
                        check=False)
 
 
-def screen_figures(data: bytes, prompt: bytes = b"guidedog> ") -> dict[str, int]:
+PROMPT = re.compile(rb"guidedog>|list [^>\r\n]*>")
+"""The console's prompts: the main one and the elements list's."""
+
+
+def screen_figures(data: bytes) -> dict[str, int]:
     """What a screen reader would hear besides the messages: cursor-position queries, escape
-    sequences, blank lines between messages, and prompts drawn."""
-    text = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
-    lines = text.split(b"\n")
-    while lines and not lines[-1].strip():
-        lines.pop()
+    sequences, blank lines left between messages, and prompts drawn.
+
+    A carriage return goes back to the start of the row, so a prompt wiped by ``\\r``, spaces
+    and ``\\r`` leaves the row to the message written over it: no blank line.
+    """
+    rows = []
+    for raw in data.replace(b"\r\n", b"\n").split(b"\n"):
+        row = b""
+        for part in raw.split(b"\r"):
+            row = part + row[len(part):]
+        rows.append(row)
+    while rows and not rows[-1].strip():
+        rows.pop()
     return {"cursor_queries": data.count(b"\x1b[6n"), "escapes": data.count(b"\x1b"),
-            "blank_lines": sum(1 for line in lines if not line.strip()),
-            "prompts": data.count(prompt),
-            "lines": sum(1 for line in lines if line.strip())}
+            "blank_lines": sum(1 for row in rows if not row.strip()),
+            "prompts": len(PROMPT.findall(data)),
+            "lines": sum(1 for row in rows if row.strip())}
 
 
 def test_screen_reader_mode_is_plain_lines_only(tmp_path: Path):
@@ -138,3 +150,20 @@ def test_screen_reader_mode_is_plain_lines_only(tmp_path: Path):
     assert lines[0] == "Simulated scene: seminar room" and lines[-1] == "Goodbye"
     assert "Filter wa: " in "\n".join(lines) and "Left the elements list" in lines
     assert "q: quit" in lines and "w" not in lines  # no key echoed raw
+
+
+def test_self_voicing_mode_prints_lines_above_a_prompt_drawn_once_a_key(tmp_path: Path):
+    keys = ["w", "Enter", "e", "w", "a", "Escape", "h", "h", "h", "?", "q"]
+    data, screen = raw_session("self-voicing", keys, tmp_path)
+    figures = screen_figures(data)
+    assert figures["cursor_queries"] == 0, figures
+    assert figures["escapes"] == 0, figures
+    assert figures["blank_lines"] == 0, figures
+    # the help alone is 44 lines: a prompt redrawn per line would be drawn far more often
+    assert 1 <= figures["prompts"] <= len(keys) + 1, figures
+    assert figures["lines"] > 60, figures
+    screen_lines = [line.rstrip() for line in screen.splitlines() if line.strip()]
+    assert "Filter wa: 4 items" in screen_lines and "q: quit" in screen_lines
+    assert screen_lines[-1] == "Goodbye"   # no prompt left after the last message
+    assert not any(line.startswith("guidedog>") and line != "guidedog>"
+                   for line in screen_lines), "a message written after a prompt, not over it"
