@@ -30,6 +30,7 @@ CELL_M = 0.05
 MIN_POINTS = 12
 WALL_CLEAR_M = 0.06          # returns this close to a wall's face belong to the wall
 FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
+SOFA_DEPTH_M = 1.2           # a sofa is less deep; a low thing as long and deeper is a bed
 
 
 @dataclass(frozen=True)
@@ -251,9 +252,10 @@ def classify(s: Shape, planar: bool = False,
             return "wardrobe", 0.55
         return "cupboard", 0.6
     if p.bed_length_m <= L and p.bed_width_m <= W and H <= 1.2 \
-            and (H <= 0.68 or (s.tall_across >= 0.6 and s.tall_along <= 0.35)):
+            and (H <= 0.68 or (s.tall_across >= 0.6 and s.tall_along <= 0.35)
+                 or (W >= SOFA_DEPTH_M and H <= 1.0 and s.top_share <= 0.15)):
         return "bed", 0.6             # a mattress's flat top, a headboard across one end
-    if 0.78 <= H <= 1.1 and L >= 1.3 and W >= 0.5:
+    if 0.78 <= H <= 1.1 and L >= 1.3 and 0.5 <= W < SOFA_DEPTH_M:
         return "sofa", 0.65
     if 0.8 <= H <= 1.15 and L <= 0.8:
         return "chair", 0.65
@@ -266,12 +268,14 @@ def classify(s: Shape, planar: bool = False,
         return "table", 0.45          # a table top's edge, seen from its own height
     if 0.35 <= H <= 0.6 and L >= 0.7 and W <= 0.5:
         return "bench", 0.6
+    if H <= 0.8 and L <= 0.5 and s.round and H >= 0.3:
+        return "bin", 0.55            # round
+    if H < 0.6 and L <= 0.8 and s.mid_cover >= 0.85:
+        return "box", 0.55            # solid sides all along: a box, no table on legs
     if 0.35 <= H < 0.85 and L >= 0.5:
         if H >= 0.6 and _desk_like(s):
             return "desk", 0.55
         return "table", 0.65
-    if H <= 0.8 and L <= 0.5 and (s.round or s.top_share < 0.5) and H >= 0.3:
-        return "bin", 0.55
     if H <= 0.75 and L <= 1.0:
         return "box", 0.55
     return "unknown", 0.3

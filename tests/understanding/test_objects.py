@@ -233,3 +233,31 @@ def test_a_sign_on_a_pole_is_an_overhang_the_pole_is_not():
     # the pole alone hangs nothing over the floor
     alone = model_of(objects=[pole])
     assert not [h for h in alone["hazards"] if h["type"] == "overhang"]
+
+
+def test_a_bin_is_round_a_box_has_solid_sides(p):
+    bin_ = replace(BASE, length=0.29, width=0.27, height=0.4, top_share=0.55, mid_share=0.12,
+                   round=True, mid_cover=1.0, bottom=0.06)
+    assert ob.classify(bin_, p=p)[0] == "bin"
+    box = replace(bin_, length=0.4, width=0.3, height=0.45, round=False)
+    assert ob.classify(box, p=p)[0] == "box"
+    # solid sides all along, as long as a small table: still a box
+    assert ob.classify(replace(box, length=0.6, height=0.41), p=p)[0] == "box"
+
+
+def test_a_desk_has_panels_all_along_a_table_legs(p):
+    desk = replace(BASE, length=1.45, width=0.73, height=0.74, top_share=0.6, mid_share=0.3,
+                   mid_cover=1.0)
+    assert ob.classify(desk, p=p)[0] == "desk"
+    assert ob.classify(replace(desk, mid_cover=0.5), p=p)[0] == "table"
+    # a top found with its chairs split off is a table or a desk, never a sofa
+    top = replace(desk, height=0.8, width=1.13, mid_cover=0.6, table_top=True)
+    assert ob.classify(top, p=p)[0] == "table"
+
+
+def test_a_bed_with_its_night_stands_is_a_bed_a_sofa_is_less_deep(p):
+    bed = replace(BASE, length=2.4, width=2.2, height=0.84, top_share=0.07, mid_share=0.89,
+                  tall_along=0.6, tall_across=0.13)
+    assert ob.classify(bed, p=p)[0] == "bed"
+    sofa = replace(bed, length=2.0, width=0.9, top_share=0.3, tall_along=0.95)
+    assert ob.classify(sofa, p=p)[0] == "sofa"
