@@ -34,12 +34,6 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1), strict=True))
 
 
-def _wall_layout(w: WallSegment, pts: np.ndarray) -> dict[str, np.ndarray]:
-    """Position along the wall ``s``, signed distance in front of it ``d``, height ``z``."""
-    xy = pts[:, :2]
-    return {"s": xy @ w.direction, "d": xy @ w.normal + w.offset, "z": pts[:, 2]}
-
-
 def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     """Add ``doors`` and ``windows`` to the model."""
     doors: list[dict[str, Any]] = []
@@ -49,9 +43,10 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     zbuf = zbuffer(a)
     p = detector_params(cfg).openings
     for k, w in enumerate(a.walls):
-        near = np.abs(pts[:, :2] @ w.normal + w.offset) < 2.5
-        lay = _wall_layout(w, pts[near])
-        s, d, z = lay["s"], lay["d"], lay["z"]
+        d_all = pts[:, :2] @ w.normal + w.offset
+        near = np.abs(d_all) < 2.5
+        q = pts[near]
+        s, d, z = q[:, :2] @ w.direction, d_all[near], q[:, 2]
         d = d - _face(s, d, z, p)               # measure from the face itself: the fitted line
                                              # may lean toward a recessed door's leaf, and a
                                              # real wall bends by a few centimetres
@@ -85,7 +80,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         door_col |= (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
-        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m)
+        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all)
         candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
             # the jambs lie inside the first wall bins on each side: half a bin each
@@ -245,12 +240,11 @@ def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams) -> np.n
     near = np.abs(d) < 0.12
     if near.sum() < 20:
         return np.zeros_like(d)
-    ss, dd = s[near], d[near]
-    coef = np.polyfit(ss, dd, 0)
-    keep = np.abs(dd - np.polyval(coef, ss)) < FACE_FIT_M
+    dd = d[near]
+    base = float(np.mean(dd))                   # a level fit along the wall: the mean
+    keep = np.abs(dd - base) < FACE_FIT_M
     if keep.sum() >= 20:
-        coef = np.polyfit(ss[keep], dd[keep], 0)
-    base = float(coef[0])
+        base = float(np.mean(dd[keep]))
     high = near & (z > p.lintel_m)
     if high.sum() < 20:
         return np.full_like(d, base)
@@ -306,11 +300,13 @@ def _bins_of(sz: np.ndarray, lo: float, nb: int) -> np.ndarray:
 
 
 def beam_crossings(w: WallSegment, pts: np.ndarray, height: float,
-                   beyond_m: float = 0.1) -> np.ndarray:
+                   beyond_m: float = 0.1, d: np.ndarray | None = None) -> np.ndarray:
     """Where the beams of the returns beyond the wall's line crossed it: ``(K, 2)`` position
     along the wall and height. A return beyond the line was reached through an opening, so
-    these are the places the beams went through."""
-    d = pts[:, :2] @ w.normal + w.offset
+    these are the places the beams went through (``d``: the returns' signed distances from
+    the line, when already known)."""
+    if d is None:
+        d = pts[:, :2] @ w.normal + w.offset
     beyond = d < -beyond_m
     if not beyond.any():
         return np.zeros((0, 2))
