@@ -25,6 +25,12 @@ import numpy as np
 from app.analysis.voxel import stable_order, voxel_keys
 from app.config import AnalysisConfig
 
+FIT_SAMPLE_FACTOR = 5
+"""Each plane found by RANSAC is refit on an evenly spaced subset of at most this many times
+``ransac_sample_points`` of the points (20,000 by default: a large plane keeps thousands of
+points there, and its fit is as good as on all of them); every point then goes to the plane
+it lies within ``ransac_distance_m`` of. The hypotheses are drawn and scored as without it."""
+
 
 @dataclass(frozen=True)
 class Plane:
@@ -199,29 +205,38 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
     need = max(cfg.min_plane_points, int(cfg.min_plane_fraction * n), 3)
     if alive.sum() < need:
         return []
-    cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) if cfg.ransac_method == "local" \
-        else None
+    # the refits on an evenly spaced subset, the inliers from every point
+    step = max(1, -(-n // (FIT_SAMPLE_FACTOR * cfg.ransac_sample_points)))
+    picked = np.arange(0, n, step)
+    sub = points[picked] if step > 1 else points
+    cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) \
+        if cfg.ransac_method == "local" else None
     work = _Scores()
     planes: list[Plane] = []
     for k in range(cfg.max_planes):
         t0 = time.perf_counter()
         if alive.sum() < need:
             break
+        sub_alive = alive[picked] if step > 1 else alive
+        if sub_alive.sum() < 3:
+            break
         if cells is not None:
-            found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg, work)
+            found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg,
+                                work)
         else:
             found = _best_open3d(points, alive, seed + k, cfg)
         if found is None:
             break
         normal, offset = found
         # distances of every point (one product, no gather), the removed ones masked out
-        inl = _near_plane(points, normal, offset, cfg.ransac_distance_m, alive)
+        inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)
         for _ in range(2):
             if inl.sum() < 3:
                 break
-            normal, offset = fit_plane(points[inl])
-            inl = _near_plane(points, normal, offset, cfg.ransac_distance_m, alive)
-        members = np.flatnonzero(inl)
+            normal, offset = fit_plane(sub[inl])
+            inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)
+        members = np.flatnonzero(inl) if step == 1 else \
+            np.flatnonzero(_near_plane(points, normal, offset, cfg.ransac_distance_m, alive))
         if len(members) < need:
             break
         alive[members] = False
