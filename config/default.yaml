@@ -162,10 +162,19 @@ analysis:
       run_max_m: 0.45
       # A raised platform higher than this (metres) is furniture, not a step.
       max_step_up_m: 0.32
+      # ... unless it is at most this high (metres) ...
+      platform_max_m: 0.5
+      # ... and at least this wide both ways (metres): no furniture is that large and low.
+      platform_min_m: 2.3
       # A raised region smaller than this (square metres) is no step.
       min_raised_area_m2: 0.45
       # Returns up to this height above the floor (metres) describe a raised surface.
       raised_band_m: 1.0
+      # ... made of the cells with no floor and at least this many such returns ...
+      stairs_returns: 3
+      # ... or, for a platform only, this many (its top seen at a grazing angle holds few
+      # returns a cell, too few to tell treads).
+      raised_returns: 2
       # A surface this far below the floor (metres) counts even where its edge is hidden.
       deep_m: 0.3
       # Lower cells this close (cells) belong to one hazard.
@@ -174,13 +183,22 @@ analysis:
       flat_sd_m: 0.03
       # Returns higher than this above the floor (metres) do not hide a drop (a ceiling).
       ceiling_free_m: 1.8
-      # Possible drops are looked for this close to the user (metres).
-      drop_range_m: 4.0
+      # Possible drops (a floor edge followed by nothing) are looked for this close to the
+      # user (metres) ...
+      drop_range_m: 6.0
+      # ... those without evidence of a drop (unknown floor) only this close (metres).
+      unknown_floor_range_m: 4.0
+      # Returns this far below the floor (metres) beyond such an edge are its lower level
+      # seen (a pit's far face when its bottom is hidden): evidence of a drop.
+      lower_seen_m: 0.1
       # Cells of nothing after a floor edge that make a possible drop.
       empty_run_cells: 3
       # A plane tilted more than this (degrees), up to ramp_max_deg, is a slope (a ramp),
       # said with its gradient.
       slope_min_deg: 2.0
+      # A sloped plane beside the floor up to this steepness (degrees) is a ramp (a sunken
+      # floor's ramp can be short and steep; analysis.ramp_max_deg is the floor's own slope).
+      ramp_max_deg: 25.0
       # A floor edge followed by nothing is a possible drop only when the floor runs up to it:
       # this many cells before it ...
       runup_cells: 4
@@ -190,6 +208,9 @@ analysis:
       runup_share: 0.5
       # ... and no floor seen this many cells beyond it; else it is unknown floor.
       beyond_cells: 20
+      # Floor edge cells up to this many cells apart are one edge (an edge seen at a grazing
+      # angle is ragged: its last floor returns scatter over a few cells).
+      edge_join_cells: 1
       # Outdoors a step's or kerb's height is measured from the local ground this far
       # (metres) on each side of its edge ...
       kerb_side_m: 0.3

@@ -285,17 +285,20 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
-    pts = a.full_user_points
-    assert pts is not None                      # the pipeline sets it before detectors
+    assert a.full_user_points is not None       # the pipeline sets it before detectors
+    p = detector_params(cfg).floor_hazards
+    # only returns below the highest height any rule reads (the ceiling's and the upper
+    # walls' are many and tell nothing here)
+    top = max(p.ceiling_free_m, cfg.z_max_m, p.raised_band_m, 0.5)
+    sub = np.flatnonzero(a.full_user_points[:, 2] < top)
+    pts = a.full_user_points[sub]
     flat, inside = spec.cells(pts[:, :2])
     h = pts[:, 2]
     tol = cfg.floor_tolerance_m
-    p = detector_params(cfg).floor_hazards
     found: list[FloorHazard] = []
-    res = spec.resolution
     claimed = np.zeros(spec.shape, dtype=bool)
 
-    ramps = _ramps(a, cfg, p, claimed)
+    ramps = _ramps(a, cfg, p, claimed, pts, flat, inside)
     found += ramps
 
     # lower regions: cells whose returns lie below the floor; near ones merged into one
@@ -344,12 +347,68 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found = _merge_lower(found, spec.shape)
 
     # raised regions: no floor, returns a little above it (walls' own returns left out)
-    on_walls = _on_walls(a, cfg)
-    band = inside & (h > cfg.obstacle_min_height_m) & (h <= p.raised_band_m) & ~on_walls
+    band = inside & (h > cfg.obstacle_min_height_m) & (h <= p.raised_band_m)
+    on_walls = _on_walls(a, cfg, band, sub)
+    band &= ~on_walls
     med_up, n_up = _medians(flat[band], h[band], size)
     _, _, sd_up = cell_stats(flat[band], h[band], size)
-    raised = ((n_up >= 3) & (floor_n == 0)).reshape(spec.shape) & ~claimed
     raised_top = np.full(spec.shape, np.nan)
+    # first the cells with ``stairs_returns`` such returns (stairs and platforms), then the
+    # sparser ones left, with ``raised_returns`` (platforms only: a platform's top seen at a
+    # grazing angle holds few returns a cell, too few to tell treads)
+    for need, stairs_too in ((p.stairs_returns, True), (p.raised_returns, False)):
+        if not stairs_too and need >= p.stairs_returns:
+            break
+        _raised_regions(a, cfg, p, need, stairs_too, found, claimed, raised_top, pts, flat,
+                        inside, sub, band, on_walls, med_up, n_up, sd_up)
+
+    if a.context.get("setting") == "outdoors":
+        # outdoors the ground tilts: steps are measured across their edges, not against the
+        # floor plane (whose lower parts are no step but the road's slope)
+        kerbs = _kerbs(a, p, flat, inside, h)
+        # a step is the kerb it lies at only when both go the same way (a sunken area's far
+        # edge, a kerb up out of it, leaves its near edge a step down)
+        kerb_cells = {"step_up": np.zeros(spec.shape, dtype=bool),
+                      "step_down": np.zeros(spec.shape, dtype=bool)}
+        for f in kerbs:
+            claimed[f.cells[:, 0], f.cells[:, 1]] = True
+            kerb_cells[f.type][f.cells[:, 0], f.cells[:, 1]] = True
+        near_kerb = {k: grow(v, 3) for k, v in kerb_cells.items()}
+        found = [f for f in found if f.type not in ("step_up", "step_down")
+                 or (not near_kerb[f.type][f.cells[:, 0], f.cells[:, 1]].any()
+                     and not _is_slope(a, f, walkable, flat, inside, h, p))]
+        found += kerbs
+    # a flight is not also a ramp: sloped planes through it are its nosings
+    flights = np.zeros(spec.shape, dtype=bool)
+    for f in found:
+        if f.type in ("stairs_up", "stairs_down"):
+            flights[f.cells[:, 0], f.cells[:, 1]] = True
+    near_steps = grow(flights, 2)
+    found = [f for f in found if not f.type.startswith("ramp")
+             or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
+    found += _possible_drops(a, p, claimed, flat, inside, h)
+    a.context["floor_hazards"] = found
+    a.context["structure_cells"] = claimed
+    a.context["raised_top"] = raised_top
+
+
+def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need: int,
+                    stairs_too: bool, found: list[FloorHazard], claimed: np.ndarray,
+                    raised_top: np.ndarray, pts: np.ndarray, flat: np.ndarray,
+                    inside: np.ndarray, sub: np.ndarray, band: np.ndarray, on_walls: np.ndarray,
+                    med_up: np.ndarray, n_up: np.ndarray, sd_up: np.ndarray) -> None:
+    """Stairs up (with ``stairs_too``) and platforms among the cells with no floor and at
+    least ``need`` returns a little above it; adds them to ``found``, their cells to
+    ``claimed`` and their top to ``raised_top``; ``on_walls`` gains the tests it needs."""
+    spec = a.grid.spec
+    res = spec.resolution
+    h = pts[:, 2]
+    tol = cfg.floor_tolerance_m
+    floor_n = a.grid.floor.ravel()
+    raised = ((n_up >= need) & (floor_n == 0)).reshape(spec.shape) & ~claimed
+    # the raised regions' profiles need the rest of their returns tested too
+    on_walls |= _on_walls(a, cfg, inside & raised.ravel()[np.where(inside, flat, 0)]
+                          & (h > -tol) & (h <= cfg.z_max_m) & ~band & ~on_walls, sub)
     labels, count = components(grow(raised, 1), diagonal=False)   # bridge one-cell gaps
     for k in range(count):
         region = (labels == k) & raised
@@ -375,8 +434,10 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         cells = np.argwhere(region)
         # stairs only from consistent riser and tread pairs along the flight's profile
         ps, pz = _region_profile(region, spec, pts, flat, inside,
-                                    (h > -tol) & (h <= cfg.z_max_m) & ~on_walls)
-        fl = flight(ps, pz, a.floor.offset, p) if st is not None or len(lv) >= 2 else None
+                                 (h > -tol) & (h <= cfg.z_max_m) & ~on_walls) \
+            if stairs_too else (np.zeros(0), np.zeros(0))
+        fl = flight(ps, pz, a.floor.offset, p) if stairs_too and (st is not None
+                                                                   or len(lv) >= 2) else None
         if fl is not None and fl.steps >= 2:
             # the first riser stands on floor cells: those just before the flight that hold
             # returns of its height as well belong to it
@@ -386,39 +447,19 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
                                      {"steps": fl.steps, "rise": round(fl.rise, 3)}))
             claimed |= region
             raised_top[region] = fl.top
-        elif lv and lv[0] <= p.max_step_up_m:
-            # a platform: most of the region at its lowest level (things may stand on it)
-            on_top = np.abs(med_up[idx] - lv[0]) < 0.05
-            if np.mean(on_top) >= 0.6:
-                found.append(FloorHazard("step_up", cells, lv[0], {}))
+        elif lv:
+            # a platform: most of the region at one level, the lowest that holds most of it
+            # (things may stand on it; the top of its face lies a little lower), no higher
+            # than ``max_step_up_m``, or than ``platform_max_m`` when it is wider both ways
+            # than ``platform_min_m`` (no furniture is that large and that low)
+            top = next((v for v in lv if np.mean(np.abs(med_up[idx] - v) < 0.05) >= 0.6),
+                       None)
+            wide = (min(np.ptp(rows), np.ptp(cols)) + 1) * res >= p.platform_min_m
+            if top is not None and (top <= p.max_step_up_m
+                                    or (wide and top <= p.platform_max_m)):
+                found.append(FloorHazard("step_up", cells, top, {}))
                 claimed |= region
-                raised_top[region] = lv[0]
-
-    if a.context.get("setting") == "outdoors":
-        # outdoors the ground tilts: steps are measured across their edges, not against the
-        # floor plane (whose lower parts are no step but the road's slope)
-        kerbs = _kerbs(a, p, flat, inside)
-        kerb_cells = np.zeros(spec.shape, dtype=bool)
-        for f in kerbs:
-            claimed[f.cells[:, 0], f.cells[:, 1]] = True
-            kerb_cells[f.cells[:, 0], f.cells[:, 1]] = True
-        near_kerb = grow(kerb_cells, 3)
-        found = [f for f in found if f.type not in ("step_up", "step_down")
-                 or (not near_kerb[f.cells[:, 0], f.cells[:, 1]].any()
-                     and not _is_slope(a, f, walkable, flat, inside, p))]
-        found += kerbs
-    # a flight is not also a ramp: sloped planes through it are its nosings
-    flights = np.zeros(spec.shape, dtype=bool)
-    for f in found:
-        if f.type in ("stairs_up", "stairs_down"):
-            flights[f.cells[:, 0], f.cells[:, 1]] = True
-    near_steps = grow(flights, 2)
-    found = [f for f in found if not f.type.startswith("ramp")
-             or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
-    found += _possible_drops(a, cfg, p, claimed, flat, inside)
-    a.context["floor_hazards"] = found
-    a.context["structure_cells"] = claimed
-    a.context["raised_top"] = raised_top
+                raised_top[region] = top
 
 
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
@@ -453,25 +494,34 @@ def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[Floor
     return rest + merged
 
 
-def _on_walls(a: Analysis, cfg: AnalysisConfig) -> np.ndarray:
-    """Which of all returns lie on a wall's plane."""
-    assert a.full_user_points is not None            # the pipeline sets it before detectors
-    on = np.zeros(len(a.full_user_points), dtype=np.bool_)
+def _on_walls(a: Analysis, cfg: AnalysisConfig, which: np.ndarray,
+              sub: np.ndarray) -> np.ndarray:
+    """Which of the returns ``sub`` (indices into all) lie on a wall's plane, tested among
+    ``which`` (a mask of them; the others are left False)."""
+    on = np.zeros(len(sub), dtype=np.bool_)
     sensor = a.context.get("full_sensor_points")
     if sensor is None:
         return on
     # every plane of a wall: parallel faces within a wall's thickness are merged into one wall
-    structural = ({k for w in a.walls for k in (w.planes or (w.plane,))}
-                  | {k for k, r in enumerate(a.roles) if r == "ceiling"})
-    for k in sorted(structural):
-        p = a.planes[k]
-        on |= np.abs(sensor @ p.normal + p.offset) < cfg.ransac_distance_m
+    structural = sorted({k for w in a.walls for k in (w.planes or (w.plane,))}
+                        | {k for k, r in enumerate(a.roles) if r == "ceiling"})
+    idx = np.flatnonzero(which)
+    if not structural or len(idx) == 0:
+        return on
+    normals = np.stack([a.planes[k].normal for k in structural], axis=1)
+    offsets = np.array([a.planes[k].offset for k in structural])
+    on[idx] = (np.abs(sensor[sub[idx]] @ normals + offsets)
+               < cfg.ransac_distance_m).any(axis=1)
     return on
 
 
-def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams,
-           claimed: np.ndarray) -> list[FloorHazard]:
-    """Sloped planes beside the floor, gentler than ``ramp_max_deg``."""
+def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed: np.ndarray,
+           returns: np.ndarray, flat_r: np.ndarray, inside_r: np.ndarray) -> list[FloorHazard]:
+    """Sloped planes beside the floor, from ``slope_min_deg`` to ``ramp_max_deg`` steep (a
+    sunken floor's short ramp may be steeper than a sloped floor the user stands on). One
+    steeper than the floor may be (``analysis.ramp_max_deg``) is a ramp only when the
+    ``returns`` over its cells hold no flight either way along it: a plane through a flight's
+    nosings is as steep."""
     out = []
     spec = a.grid.spec
     z = a.floor.normal
@@ -480,7 +530,7 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams,
             continue
         n = p.oriented(z).normal
         tilt = float(np.degrees(np.arccos(np.clip(n @ z, -1, 1))))
-        if not fp.slope_min_deg <= tilt <= cfg.ramp_max_deg:
+        if not fp.slope_min_deg <= tilt <= fp.ramp_max_deg:
             continue
         pts = a.user_points[p.inliers]
         pts = pts[(np.abs(pts[:, 2]) > cfg.floor_tolerance_m) & (pts[:, 2] > -1.0)
@@ -507,6 +557,14 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams,
         downhill = nu[:2] / max(np.linalg.norm(nu[:2]), 1e-9)
         if not _continuous(pts[:, :2] @ downhill):
             continue                                # strips along stair nosings: no slope
+        if tilt > cfg.ramp_max_deg:
+            over = inside_r & mask.ravel()[np.where(inside_r, flat_r, 0)] \
+                & (returns[:, 2] > -1.0) & (returns[:, 2] < 0.5)
+            along, up = returns[over, :2] @ downhill, returns[over, 2]
+            if any(f is not None and f.steps >= 2
+                   for f in (flight(along, up, a.floor.offset, fp),
+                             flight(-along, up, a.floor.offset, fp))):
+                continue
         centre = pts[:, :2].mean(axis=0)
         going_down = float(downhill @ centre) > 0
         out.append(FloorHazard("ramp_down" if going_down else "ramp_up", np.argwhere(mask),
@@ -514,7 +572,42 @@ def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams,
                                {"slope_deg": round(tilt, 1),
                                 "gradient_percent": round(100.0 * np.tan(np.radians(tilt)))}))
         claimed |= mask
+        drop = _ramp_drop(a, fp, mask, pts, going_down)
+        if drop is not None:
+            out.append(drop)
+            claimed[drop.cells[:, 0], drop.cells[:, 1]] = True
     return out
+
+
+def _ramp_drop(a: Analysis, fp: FloorHazardParams, mask: np.ndarray, pts: np.ndarray,
+               going_down: bool) -> FloorHazard | None:
+    """The step down off a ramp that lies in a sunken floor: where the ramp's surface, at
+    least ``min_step_m`` below the floor, lies right beside the walkable floor (its sides),
+    or, for a ramp going up away from the user, where its low end starts beyond the floor's
+    edge (the shadow between is the step). A ramp whose sides meet the floor at its level,
+    or walls, makes none. Its height is the deepest such part of the ramp."""
+    spec = a.grid.spec
+    size = spec.shape[0] * spec.shape[1]
+    flat, inside = spec.cells(pts[:, :2])
+    med, _ = _medians(flat[inside], pts[inside, 2], size)
+    med = med.reshape(spec.shape)
+    walk = a.grid.cells == WALKABLE
+    low = mask & (np.nan_to_num(med, nan=0.0) < -fp.min_step_m)
+    if low.sum() < 3:
+        return None
+    side = low & grow(walk & ~mask, 1)
+    cells = [np.argwhere(side)] if side.sum() >= 3 else []
+    if not going_down:
+        edge = _edge_cells(low, walk, spec, a.grid.cells)
+        if len(edge) >= 2:
+            cells.append(edge)
+    if not cells:
+        return None
+    at = np.concatenate(cells)
+    depth = med[at[:, 0], at[:, 1]]
+    depth = depth[np.isfinite(depth)]
+    height = float(depth.min()) if len(depth) else float(np.nanmin(med[low]))
+    return FloorHazard(_down_type(height, fp), at, height, {"beside": "ramp"})
 
 
 def _shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
@@ -528,8 +621,8 @@ def _shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
 
 
 
-def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
-           inside: np.ndarray) -> list[FloorHazard]:
+def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray, inside: np.ndarray,
+           h: np.ndarray) -> list[FloorHazard]:
     """Kerbs and steps of real ground, measured across their edge from the local ground on
     each side (a tilted road or pavement, not the floor plane): for every cell and each of
     four directions, the returns of the two cells before it and of two cells beyond the
@@ -538,7 +631,6 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
     """
     spec = a.grid.spec
     size = spec.shape[0] * spec.shape[1]
-    h = a.full_user_points[:, 2]
     near_ground = inside & (np.abs(h) < 0.5)
     n, mean, sd = cell_stats(flat[near_ground], h[near_ground], size)
     n = n.reshape(spec.shape)
@@ -659,13 +751,12 @@ def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray,
 
 
 def _is_slope(a: Analysis, f: FloorHazard, walkable: np.ndarray, flat: np.ndarray,
-              inside: np.ndarray, p: FloorHazardParams) -> bool:
+              inside: np.ndarray, h: np.ndarray, p: FloorHazardParams) -> bool:
     """Whether a step found against the floor plane is the ground's own slope: across the
     region's edge, the local ground on its two sides (seen within two cells) differs by less
     than ``min_step_m`` / 2. Where the edge cannot be measured (the lower side hidden) it is
     kept: a missed drop is the worst error there is."""
     spec = a.grid.spec
-    h = a.full_user_points[:, 2]
     near = inside & (np.abs(h) < 0.5)
     n, mean, _ = cell_stats(flat[near], h[near], spec.shape[0] * spec.shape[1])
     seen = (n >= 2).reshape(spec.shape)
@@ -689,63 +780,97 @@ def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25)
     return bool(np.mean(~occupied) <= max_empty)
 
 
-def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
-                    claimed: np.ndarray, flat: np.ndarray, inside: np.ndarray) -> list[FloorHazard]:
+def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat: np.ndarray,
+                    inside: np.ndarray, h: np.ndarray) -> list[FloorHazard]:
     """Floor edges followed, away from the scanner, by ``empty_run_cells`` cells with no return.
 
-    Such an edge is a possible drop-off with evidence (``"edge"``, may be urgent) only when
-    the floor runs up to it (``runup_cells`` dense floor cells before it) and no floor is seen
-    beyond it; otherwise the floor's returns are merely sparse or missing there: unknown
-    floor (``"none"``, never urgent).
+    Such an edge is a possible drop-off with evidence (may be urgent) when its lower level is
+    seen (``"lower"``: returns ``lower_seen_m`` or more below the floor beyond the edge, such
+    as a pit's far face whose bottom is hidden) or when the floor runs up to it (``"edge"``:
+    ``runup_cells`` dense floor cells before it) and no floor is seen beyond it; otherwise the
+    floor's returns are merely sparse or missing there: unknown floor (``"none"``, never
+    urgent, and only within ``unknown_floor_range_m``). Its depth is not known (height 0).
+    Only the floor cells in range are followed along their rays (a few thousand of the map's
+    cells), and only the edges among them looked behind.
     """
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
-    low = inside & (a.full_user_points[:, 2] < p.ceiling_free_m)
-    any_return = (np.bincount(flat[low], minlength=size) > 0).reshape(spec.shape)
+    low = inside & (h < p.ceiling_free_m)
+    deep = np.bincount(flat[inside & (h < -p.lower_seen_m) & (h > -5.0)], minlength=size)
     gx, gy = spec.centers()
     dist = np.hypot(gx, gy)
-    walk = (grid.cells == WALKABLE) & (dist <= p.drop_range_m) & (dist > 0.3)
-    ux, uy = gx / np.maximum(dist, 1e-9), gy / np.maximum(dist, 1e-9)
-    res = spec.resolution
-    empty_all = np.ones(spec.shape, dtype=bool)
-    rows, cols = np.indices(spec.shape)
+    walk = ((grid.cells == WALKABLE) & (dist <= p.drop_range_m) & (dist > 0.3)
+            & ~grow(claimed, 2 * p.merge_cells))
+    cand = np.flatnonzero(walk.ravel())
+    if len(cand) == 0:
+        return []
+    # free: no return below the ceiling, unknown, not claimed by a hazard found already
+    free = ((np.bincount(flat[low], minlength=size) == 0) & (grid.cells.ravel() == UNKNOWN)
+            & ~claimed.ravel())
+    cells_flat, floor_flat = grid.cells.ravel(), grid.floor.ravel()
+    rows, cols = np.divmod(cand, spec.shape[1])
+    ux, uy = gx.ravel()[cand] / dist.ravel()[cand], gy.ravel()[cand] / dist.ravel()[cand]
+
+    def along(k: float, clip: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Flat index of the cell ``k`` cells along each candidate's ray, whether on the map."""
+        r = np.round(rows + uy * k).astype(np.int64)
+        c = np.round(cols + ux * k).astype(np.int64)
+        ok = (r >= 0) & (r < spec.shape[0]) & (c >= 0) & (c < spec.shape[1])
+        if clip:
+            r, c = np.clip(r, 0, spec.shape[0] - 1), np.clip(c, 0, spec.shape[1] - 1)
+        return r * spec.shape[1] + c, ok
+
+    keep = np.ones(len(cand), dtype=bool)
     for k in range(1, p.empty_run_cells + 1):
-        r = np.clip(np.round(rows + uy * k).astype(int), 0, spec.shape[0] - 1)
-        c = np.clip(np.round(cols + ux * k).astype(int), 0, spec.shape[1] - 1)
-        empty_all &= ~any_return[r, c] & (grid.cells[r, c] == UNKNOWN) & ~claimed[r, c]
-    edge = walk & empty_all & ~grow(claimed, 2 * p.merge_cells)
+        keep &= free[along(k)[0]]
+    cand, rows, cols, ux, uy = cand[keep], rows[keep], cols[keep], ux[keep], uy[keep]
     # the floor running up to the edge: ``runup_cells`` cells before it, toward the user, all
     # floor with at least ``runup_returns`` returns each (sparse or patchy floor is no evidence)
-    runup = np.ones(spec.shape, dtype=bool)
+    runup = np.ones(len(cand), dtype=bool)
     for k in range(1, p.runup_cells + 1):
-        r = np.clip(np.round(rows - uy * k).astype(int), 0, spec.shape[0] - 1)
-        c = np.clip(np.round(cols - ux * k).astype(int), 0, spec.shape[1] - 1)
-        runup &= (grid.cells[r, c] == WALKABLE) & (grid.floor[r, c] >= p.runup_returns)
+        f = along(-k)[0]
+        runup &= (cells_flat[f] == WALKABLE) & (floor_flat[f] >= p.runup_returns)
     # ... and no floor beyond it: floor seen again further along the beams means the gap is
-    # missing returns (a dark patch, grazing beams), not a drop
+    # missing returns (a dark patch, grazing beams), not a drop; returns well below the floor
+    # there, before any floor, are the lower level itself
+    lower = np.zeros(len(cand), dtype=bool)
+    clear = np.ones(len(cand), dtype=bool)          # no floor seen yet along the ray
     for k in range(p.empty_run_cells + 1, p.empty_run_cells + p.beyond_cells + 1):
-        r = np.round(rows + uy * k).astype(int)
-        c = np.round(cols + ux * k).astype(int)
-        ok = (r >= 0) & (r < spec.shape[0]) & (c >= 0) & (c < spec.shape[1])
-        runup &= ~(ok & (grid.cells[np.clip(r, 0, spec.shape[0] - 1),
-                                    np.clip(c, 0, spec.shape[1] - 1)] == WALKABLE))
+        f, ok = along(k, clip=False)
+        f = np.clip(f, 0, size - 1)
+        floor_seen = ok & (cells_flat[f] == WALKABLE)
+        lower |= ok & (deep[f] >= 2) & clear
+        clear &= ~floor_seen
+        runup &= ~floor_seen
+    edge = np.zeros(size, dtype=bool)
+    edge[cand] = True
+    at = np.full(size, -1, dtype=np.int64)
+    at[cand] = np.arange(len(cand))
     zbuf = zbuffer(a)
-    labels, count = components(edge, diagonal=True)
+    # a floor's edge seen at a grazing angle is ragged (its last returns scattered over a few
+    # cells): edge cells up to ``edge_join_cells`` apart are one edge
+    edge = edge.reshape(spec.shape)
+    labels, count = components(grow(edge, p.edge_join_cells) if p.edge_join_cells else edge,
+                               diagonal=True)
+    labels = np.where(edge, labels, -1)
     out = []
     ang = np.arctan2(gy, gx)
+    res = spec.resolution
     for k in range(count):
         region = labels == k
+        if not region.any():
+            continue
         # an edge across the rays at least 30 cm long; along them it is a shadow's side
         span = np.ptp(np.unwrap(np.sort(ang[region]))) * float(dist[region].mean())
         if span < 0.3:
             continue
-        cells = np.argwhere(region)
+        mine = at[np.flatnonzero(region.ravel())]
         # the hazard is the unknown band beyond the edge
         band = []
         for step in range(1, p.empty_run_cells + 1):
-            rr = np.round(cells[:, 0] + uy[region] * step).astype(int)
-            cc = np.round(cells[:, 1] + ux[region] * step).astype(int)
+            rr = np.round(rows[mine] + uy[mine] * step).astype(int)
+            cc = np.round(cols[mine] + ux[mine] * step).astype(int)
             band.append(np.stack([rr, cc], axis=1))
         far = band[-1]
         tx = spec.origin[0] + (far[:, 1] + 0.5) * res
@@ -756,14 +881,19 @@ def _possible_drops(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams,
         # the depth is not known: height 0 with "possible" set, said as a possible drop when
         # the floor runs up to the edge, else as unknown floor (never urgent: see severity)
         cells = np.concatenate(band)
-        if np.mean(runup[region]) >= p.runup_share:
-            out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True,
-                                                           "evidence": "edge"}))
+        if np.mean(lower[mine]) >= p.runup_share:
+            evidence = "lower"
+        elif np.mean(runup[mine]) >= p.runup_share:
+            evidence = "edge"
+        elif float(dist[region].min()) <= p.unknown_floor_range_m:
+            # no evidence of a drop: unknown floor, never urgent (a real drop seen only as
+            # missing returns is still reported: a missed drop is the worst error there is)
+            out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True, "evidence": "none",
+                                                           "unknown_floor": True}))
             continue
-        # no evidence of a drop: unknown floor, never urgent (a real drop seen only as
-        # missing returns is still reported: a missed drop is the worst error there is)
-        out.append(FloorHazard("drop_off", cells, 0.0,
-                               {"possible": True, "evidence": "none", "unknown_floor": True}))
+        else:
+            continue
+        out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True, "evidence": evidence}))
     return out
 
 

@@ -8,39 +8,46 @@ import numpy as np
 def components(mask: np.ndarray, diagonal: bool = False) -> tuple[np.ndarray, int]:
     """Label the connected regions of a boolean grid.
 
-    Label propagation with pointer jumping: every cell takes the smallest label among itself
-    and its neighbours until nothing changes (a few tens of whole-array steps).
+    Only the mask's own cells are labelled, within its bounding box: each starts with its own
+    index (row-major), then every straight run of neighbouring cells (along the rows, the
+    columns and, with ``diagonal``, both diagonals) takes its smallest label, and labels
+    point on to their own label (pointer jumping), until nothing changes: a few steps over
+    the cells, however long the region.
 
     Args:
         mask: ``(R, C)`` cells that belong to some region.
         diagonal: 8-connected when True, else 4-connected.
 
     Returns:
-        ``(labels, n)``: ``(R, C)`` int64 labels 0..n-1 for region cells, -1 elsewhere.
+        ``(labels, n)``: ``(R, C)`` int64 labels 0..n-1 for region cells, numbered in the
+        row-major order of each region's first cell; -1 elsewhere.
     """
-    rows, cols = mask.shape
-    big = rows * cols
-    lab = np.where(mask, np.arange(big).reshape(rows, cols), big)
-    shifts = [(0, 1), (1, 0)] + ([(1, 1), (1, -1)] if diagonal else [])
+    out = np.full(mask.shape, -1, dtype=np.int64)
+    r, c = np.nonzero(mask)                  # row-major: index order is the regions' order
+    if len(r) == 0:
+        return out, 0
+    runs = []
+    for along, line in ((c, r), (r, c)) + (((r, c - r), (r, c + r)) if diagonal else ()):
+        order = np.lexsort((along, line))
+        a, ln = along[order], line[order]
+        start = np.r_[True, (ln[1:] != ln[:-1]) | (a[1:] != a[:-1] + 1)]
+        starts = np.flatnonzero(start)
+        if len(starts) < len(order):         # runs of one cell join nothing
+            runs.append((order, starts, np.diff(np.r_[starts, len(order)])))
+    lab = np.arange(len(r))
     while True:
-        prev = lab
-        cur = lab.copy()
-        for dr, dc in shifts:
-            for sr, sc in ((dr, dc), (-dr, -dc)):
-                src = np.full_like(cur, big)
-                r0, r1 = max(sr, 0), rows + min(sr, 0)
-                c0, c1 = max(sc, 0), cols + min(sc, 0)
-                src[r0:r1, c0:c1] = prev[r0 - sr:r1 - sr, c0 - sc:c1 - sc]
-                np.minimum(cur, np.where(mask, src, big), out=cur)
-        flat = cur.ravel()
-        ok = flat < big
-        flat[ok] = np.minimum(flat[ok], flat[flat[ok]])      # pointer jumping
-        lab = flat.reshape(rows, cols)
+        prev = lab.copy()
+        for order, starts, counts in runs:
+            lab[order] = np.repeat(np.minimum.reduceat(lab[order], starts), counts)
+        while True:                          # pointer jumping
+            nxt = lab[lab]
+            if np.array_equal(nxt, lab):
+                break
+            lab = nxt
         if np.array_equal(lab, prev):
             break
-    roots = np.unique(lab[mask])
-    out = np.full((rows, cols), -1, dtype=np.int64)
-    out[mask] = np.searchsorted(roots, lab[mask])
+    roots, dense = np.unique(lab, return_inverse=True)
+    out[r, c] = dense
     return out, len(roots)
 
 
