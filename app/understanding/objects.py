@@ -232,8 +232,8 @@ def classify(s: Shape, planar: bool = False,
         return "table", 0.6           # a top on its legs, seen in pieces
     if s.table_top:                   # a top with chairs against it
         return ("desk", 0.55) if _desk_like(s) else ("table", 0.6)
-    if H >= 1.9 and L <= 0.3:
-        return "pole", 0.8
+    if H >= 1.9 and (L <= 0.3 or (s.round and L <= 0.55)):
+        return "pole", 0.8            # a post, a column up to the ceiling
     if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
         return "lamp", 0.7            # a shade over a stem too thin to be seen
     if s.bottom >= p.hanging_m:
@@ -241,8 +241,8 @@ def classify(s: Shape, planar: bool = False,
             return "shelf", 0.45      # a deep board hung on a wall
         return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a lamp
     if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
-            and s.head_ratio < 0.75:
-        return "person", 0.7
+            and (s.head_ratio < 0.75 or (L <= 0.55 and W <= 0.3 and s.head_ratio < 0.95)):
+        return "person", 0.7          # a head narrower than the shoulders, or a body's size
     if H >= 1.0 and (FURNITURE_M[0] < L or FURNITURE_M[1] < W):
         return "unknown", 0.3         # larger than furniture: several things, seen as one
     if H >= 1.0 and L >= 0.35:

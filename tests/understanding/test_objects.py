@@ -261,3 +261,15 @@ def test_a_bed_with_its_night_stands_is_a_bed_a_sofa_is_less_deep(p):
     assert ob.classify(bed, p=p)[0] == "bed"
     sofa = replace(bed, length=2.0, width=0.9, top_share=0.3, tall_along=0.95)
     assert ob.classify(sofa, p=p)[0] == "sofa"
+
+
+def test_a_column_to_the_ceiling_is_a_pole_a_narrow_body_a_person(p):
+    column = replace(BASE, length=0.4, width=0.2, height=2.25, mid_share=0.85, round=True,
+                     mid_width=0.33, bottom=0.05)
+    assert ob.classify(column, p=p)[0] == "pole"
+    assert ob.classify(replace(column, round=False), p=p)[0] == "cupboard"
+    body = replace(BASE, length=0.46, width=0.18, height=1.5, mid_share=0.82, mid_width=0.39,
+                   head_ratio=0.8, bottom=0.06)
+    assert ob.classify(body, p=p)[0] == "person"
+    # as high, but as wide as a cupboard: no person
+    assert ob.classify(replace(body, length=0.65, width=0.45), p=p)[0] != "person"
