@@ -21,9 +21,13 @@ from app.config import Config
 from app.phrasing.phrases import Phraser
 from app.scan.lines import ScanLines
 from app.understanding import DETECTORS
+from app.understanding.openings import detect_openings
 
 BLOCK_LINES = 10
 """Lines a block: 0.25 s of sweep at 40 lines a second."""
+EARLY_DETECTORS = tuple(d for d in DETECTORS if d is not detect_openings)
+"""What the early analysis runs: the early warnings are hazards and objects, which no door or
+window changes (the openings are found by the full analysis)."""
 
 
 @dataclass
@@ -82,7 +86,8 @@ def stream_scan(blocks: Callable[[], Any], config: Config, source: dict[str, Any
     Returns:
         The :class:`StreamRun`.
     """
-    stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS, source=source,
+    stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS,
+                        early_detectors=EARLY_DETECTORS, source=source,
                         sector_half_deg=sector_half_deg)
     block_ms: list[float] = []
     ends: list[float] = []
@@ -132,6 +137,7 @@ def stream_sweep(config: Config, *, block: int = BLOCK_LINES, progress: Any = No
     from app.hardware.sweep import HardwareScanner
 
     stream = ScanStream(config.scanner, config.analysis, detectors=DETECTORS,
+                        early_detectors=EARLY_DETECTORS,
                         source={"kind": "scanner", "name": "scanner"})
 
     def feed(lines: ScanLines) -> None:

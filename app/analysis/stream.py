@@ -7,14 +7,17 @@ covered: one line covers the azimuths phi and phi + 180 (``scanner.md``), so the
 modulo 180 degrees. A sweep with a lead-in (``scanner.lead_in_deg``) covers it within its first
 ``2 x lead_in_deg`` degrees; without one only at its very end.
 
-As soon as the sector ahead is covered, the analysis runs on what has been swept so far and
+As soon as the sector ahead is covered, the analysis runs on what has been swept of it so far
+(the returns ahead of the scanner within :data:`EARLY_RADIUS_M`, on a map of that radius: the
+urgent items lie within 2 metres, and the whole swept cloud would cost three times as much) and
 the urgent hazards ahead are returned as early warnings: a drop, stairs or a step down that
 the analysis rates urgent (within 2 metres ahead, with evidence), and an obstacle on the way
 (an object or a low obstacle whose near side lies within 2 metres ahead, in the walking
-corridor). From then on the floor is known: every new block is brought to the user frame and
-counted into the running floor map, work in proportion to the block (:attr:`ScanStream.work`
-counts it). :meth:`ScanStream.finish` runs the full analysis and lists the early warnings the
-full model does not confirm (:class:`Correction`), each to be said once.
+corridor). From then on the floor is known: the running floor map counts everything swept so
+far, and every new block is brought to the user frame and counted into it, work in proportion
+to the block (:attr:`ScanStream.work` counts it). :meth:`ScanStream.finish` runs the full
+analysis and lists the early warnings the full model does not confirm (:class:`Correction`),
+each to be said once.
 
 Pure engine logic: the detectors of scene understanding are given, as to
 :func:`app.analysis.pipeline.analyze`.
@@ -22,13 +25,14 @@ Pure engine logic: the detectors of scene understanding are given, as to
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from app.analysis.grid import FloorGrid, add_points, project
-from app.analysis.pipeline import analyze
+from app.analysis.pipeline import analyze, user_columns
 from app.analysis.result import Analysis, Detector
 from app.config import AnalysisConfig, ScannerConfig
 from app.scan.lines import ScanLines, assemble, azimuth_deg
@@ -42,6 +46,12 @@ straight ahead (about a shoulder's width and a cane's sweep either side)."""
 MATCH_M = 0.75
 """An early warning is confirmed by a final item of its family within this many metres."""
 OBSTACLE_HAZARDS = ("low_obstacle", "overhang")
+EARLY_RADIUS_M = 4.0
+"""The early analysis looks at the returns within this horizontal distance of the scanner (and
+its map reaches as far): twice the reach of an urgent warning, so that an edge at 2 metres
+has floor beyond it and a step its lower side."""
+EARLY_BEHIND_M = 1.0
+"""... and ahead of this distance behind it (the floor round the scanner's foot is kept)."""
 
 
 @dataclass(frozen=True)
@@ -52,7 +62,8 @@ class EarlyWarning:
         kind: ``hazard`` or ``object``.
         item: the partial model's item (a hazard or an object entry, ``scene-model.md``).
         line: how many lines had been swept when it was found.
-        points: how many points the early analysis had.
+        points: how many points the early analysis looked at (those of the sector ahead within
+            :data:`EARLY_RADIUS_M`).
     """
 
     kind: str
@@ -163,7 +174,9 @@ class ScanStream:
     Args:
         geom: the scanner settings (to assemble the lines and know their azimuths).
         cfg: the analysis settings.
-        detectors: the scene-understanding detectors, run by both analyses.
+        detectors: the scene-understanding detectors, run by the full analysis.
+        early_detectors: those the early analysis runs (default: ``detectors``); what the
+            urgent warnings need (hazards and objects) is enough.
         source: the model's ``source`` entry.
         gravity: gravity in the sensor frame, when known.
         forward: the way ahead in the sensor frame, when known (else +x).
@@ -171,10 +184,13 @@ class ScanStream:
     """
 
     def __init__(self, geom: ScannerConfig, cfg: AnalysisConfig, *,
-                 detectors: tuple[Detector, ...] = (), source: dict[str, Any] | None = None,
+                 detectors: tuple[Detector, ...] = (),
+                 early_detectors: tuple[Detector, ...] | None = None,
+                 source: dict[str, Any] | None = None,
                  gravity: np.ndarray | None = None, forward: np.ndarray | None = None,
                  sector_half_deg: float = SECTOR_HALF_DEG) -> None:
         self.geom, self.cfg, self.detectors = geom, cfg, detectors
+        self.early_detectors = detectors if early_detectors is None else early_detectors
         self.source = source or {"kind": "scanner", "name": "stream"}
         self.gravity, self.forward = gravity, forward
         self.sector_half_deg = sector_half_deg
@@ -216,7 +232,7 @@ class ScanStream:
         if self.grid is not None and self.early_analysis is not None:
             frame = self.early_analysis.frame
             assert frame is not None
-            add_points(self.grid, frame.to_user(cloud.points), self.cfg)
+            add_points(self.grid, user_columns(frame, cloud.points), self.cfg)
             w.projected += len(cloud)
             w.last_projected = len(cloud)
             return []
@@ -236,20 +252,41 @@ class ScanStream:
         bins = lo[:, None] + steps[None, :]
         self.covered[np.mod(bins[steps[None, :] <= span[:, None]], 180)] = True
 
-    def _analyze(self, points: np.ndarray) -> Analysis:
+    def _analyze(self, points: np.ndarray, cfg: AnalysisConfig | None = None,
+                 detectors: tuple[Detector, ...] | None = None) -> Analysis:
         self.work.analyses += 1
-        return analyze(points, self.cfg, source=self.source, gravity=self.gravity,
-                       forward=self.forward, detectors=self.detectors)
+        return analyze(points, cfg or self.cfg, source=self.source, gravity=self.gravity,
+                       forward=self.forward,
+                       detectors=self.detectors if detectors is None else detectors)
+
+    def ahead(self, points: np.ndarray) -> np.ndarray:
+        """Which sensor-frame points the early analysis looks at: ahead of
+        :data:`EARLY_BEHIND_M` behind the scanner and within :data:`EARLY_RADIUS_M` of it,
+        level distances (about gravity when known, else the sensor's z axis)."""
+        up = np.array([0.0, 0.0, 1.0]) if self.gravity is None else \
+            -np.asarray(self.gravity, dtype=np.float64)
+        up = up / np.linalg.norm(up)
+        ahead = np.array([1.0, 0.0, 0.0]) if self.forward is None else \
+            np.asarray(self.forward, dtype=np.float64)
+        ahead = ahead - (ahead @ up) * up
+        norm = float(np.linalg.norm(ahead))
+        ahead = ahead / norm if norm > 1e-9 else np.array([1.0, 0.0, 0.0])
+        rise = points @ up
+        level = np.einsum("ij,ij->i", points, points) - rise * rise
+        return (points @ ahead > -EARLY_BEHIND_M) & (level < EARLY_RADIUS_M**2)
 
     def _early(self) -> list[EarlyWarning]:
         points = self.points
-        a = self._analyze(points)
+        near = points[self.ahead(points)]
+        cfg = dataclasses.replace(self.cfg,
+                                  grid_radius_m=min(self.cfg.grid_radius_m, EARLY_RADIUS_M))
+        a = self._analyze(near, cfg, self.early_detectors)
         self.early_line = self.work.lines
         self.early_analysis = a
-        if a.frame is not None and a.full_user_points is not None:
-            # the running map: the counts of what has been swept, extended block by block
-            self.grid = project(a.full_user_points, self.cfg)
-        self.early = [EarlyWarning(kind, item, self.work.lines, len(points))
+        if a.frame is not None:
+            # the running map: the counts of all that has been swept, extended block by block
+            self.grid = project(user_columns(a.frame, points), self.cfg)
+        self.early = [EarlyWarning(kind, item, self.work.lines, len(near))
                       for kind, item in urgent_ahead(a.model, self.sector_half_deg)]
         return list(self.early)
 

@@ -8,8 +8,10 @@ import functools
 import numpy as np
 import pytest
 
-from app.analysis.grid import project
+from app.analysis.grid import GridSpec, project
 from app.analysis.stream import (
+    EARLY_BEHIND_M,
+    EARLY_RADIUS_M,
     Correction,
     EarlyWarning,
     ScanStream,
@@ -142,3 +144,28 @@ def test_the_sector_is_complete_at_the_same_line_whatever_the_blocks(block, earl
     # 2 x 30 degrees at 0.6 degrees a line, to the whole degree: the 99th line reaches the
     # last degree of the sector; a block ends at or after it
     assert stream.early_line == early_line and stream.work.analyses == 1
+
+
+def test_the_early_analysis_looks_ahead_within_its_radius_the_map_at_everything():
+    stream, fed, result = _run("stairwell_down", nearer_m=0.5)
+    early = stream.early_analysis
+    swept = sum(n for n, *_ in fed[:result.early_line // BLOCK])      # points swept by then
+    looked = early.model["source"]["points"]
+    assert 0 < looked < swept / 1.5 and result.early[0].points == looked
+    x, y = early.points[:, 0], early.points[:, 1]           # the scene's scanner stands level
+    assert (x > -EARLY_BEHIND_M - 0.05).all() and (np.hypot(x, y) < EARLY_RADIUS_M + 0.05).all()
+    cfg = load_config().analysis
+    assert early.grid.spec.shape[0] < GridSpec.around_user(cfg).shape[0]
+    assert stream.grid.spec == GridSpec.around_user(cfg)      # the running map: full size
+
+
+def test_ahead_is_level_about_gravity_toward_forward():
+    cfg = load_config()
+    stream = ScanStream(cfg.scanner, cfg.analysis, gravity=np.array([0.0, -9.8, 0.0]),
+                        forward=np.array([0.0, 0.3, 1.0]))         # up is +y, ahead is +z
+    pts = np.array([[0.0, 5.0, 1.0],        # high above, a metre ahead: kept
+                    [3.5, -1.0, 0.0],       # beside, 3.5 metres level: kept
+                    [0.0, 0.0, -0.5],       # half a metre behind: kept
+                    [0.0, 0.0, -2.0],       # two metres behind
+                    [0.0, 1.0, 4.5]])       # beyond the radius ahead
+    assert stream.ahead(pts).tolist() == [True, True, True, False, False]
