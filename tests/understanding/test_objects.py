@@ -273,3 +273,14 @@ def test_a_column_to_the_ceiling_is_a_pole_a_narrow_body_a_person(p):
     assert ob.classify(body, p=p)[0] == "person"
     # as high, but as wide as a cupboard: no person
     assert ob.classify(replace(body, length=0.65, width=0.45), p=p)[0] != "person"
+
+
+def test_a_top_parted_by_a_shadow_is_one_table_two_tables_stay_two(p):
+    left, right = _slab(2.0, 2.6, -0.4, 0.4, 0.74), _slab(2.85, 3.4, -0.4, 0.4, 0.74)
+    labels, obj = _labelled([left, right])
+    joined, _ = ob._join_tables(labels, 2, obj, p)
+    assert len(set(joined[labels])) == 1
+    far = _slab(3.6, 4.2, -0.4, 0.4, 0.74)              # a metre away: another table
+    labels, obj = _labelled([left, far])
+    joined, _ = ob._join_tables(labels, 2, obj, p)
+    assert len(set(joined[labels])) == 2
