@@ -284,3 +284,22 @@ def test_a_top_parted_by_a_shadow_is_one_table_two_tables_stay_two(p):
     labels, obj = _labelled([left, far])
     joined, _ = ob._join_tables(labels, 2, obj, p)
     assert len(set(joined[labels])) == 2
+
+
+def test_a_pole_beyond_the_map_is_found(config):
+    """The floor map reaches 10 metres; objects are looked for out to range_m (30)."""
+    import json
+
+    from app.sim.scene import parse_scene
+    from app.sim.simulator import Simulator
+    from app.understanding import understand
+
+    doc = {"scanner": {"position": [1.0, 3.0], "height": 1.0},
+           "room": {"outline": [[0, 0], [18, 0], [18, 6], [0, 6]], "height": 3.0},
+           "objects": [{"class": "pole", "position": [15.0, 3.5], "size": [0.1, 0.1, 2.5]}]}
+    sim = Simulator(parse_scene(json.loads(json.dumps(doc)), "far pole"), config.scanner)
+    model = understand(sim.scan(seed=0).points, config.analysis,
+                       source={"kind": "scene", "name": "far pole"}).model
+    far = [o for o in model["objects"] if o["distance"] > config.analysis.grid_radius_m]
+    assert len(far) == 1 and far[0]["class"] == "pole", model["objects"]
+    assert abs(far[0]["center"][0] - 14.0) < 0.3 and abs(far[0]["center"][1] - 0.5) < 0.3
