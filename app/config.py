@@ -148,8 +148,10 @@ class ConsoleConfig:
     scan_retries: int = _rng(0, 10)
     rate_step_wpm: int = _rng(1, 100)
     history_size: int = _rng(1, 100000)
+    continuous_idle_s: float = _rng(0.1, 600)
     wrap_cue: Literal["words", "short"] = "words"
     earcons: bool = False
+    continuous: bool = False
 
 
 @dataclass(frozen=True)

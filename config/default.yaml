@@ -366,6 +366,12 @@ console:
   # that cannot play the tone (speech-dispatcher) says them. Off by default: the words are
   # what users know.
   earcons: false
+  # Continuous mode (browse --continuous, or the c key): scans repeat while the user walks,
+  # fused into one map that remembers what is behind; only changes are said.
+  continuous: false
+  # Seconds between two scans of continuous mode while the user stands still (walking, the
+  # next scan starts as soon as the last one is fused).
+  continuous_idle_s: 2.0
   # The key map: key name -> action (an unknown action is an error at start, exit status 2).
   keys:
     s: scan
@@ -410,6 +416,7 @@ console:
     right: turn_right
     g: guide
     G: stop_guidance
+    c: continuous
     q: quit
 
 trial:

@@ -26,7 +26,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("app.vocabulary",),                          # the words of the scene model
     ("app.scan", "app.cloud_io"),
     ("app.analysis",),                            # the engine
-    ("app.understanding", "app.phrasing", "app.sim", "app.hardware", "app.evaluate"),
+    ("app.understanding", "app.phrasing", "app.sim", "app.hardware", "app.evaluate",
+     "app.fusion"),                               # successive scans fused, ids tracked
     ("app.routes", "app.describe", "app.speech", "app.sources", "app.streaming",
      "app.maps"),                                 # pictures of a scene model (matplotlib)
     ("app.haptics",),
@@ -46,6 +47,8 @@ FORBIDDEN = {
                           "app.trial", "app.commands"),
     "app.phrasing": ("app.console", "app.speech", "app.hardware", "app.trial", "app.commands"),
     "app.routes": ("app.console", "app.speech", "app.hardware", "app.trial", "app.commands"),
+    "app.fusion": ("app.console", "app.speech", "app.hardware", "app.sim", "app.sources",
+                   "app.trial", "app.commands"),
 }
 
 

@@ -50,6 +50,12 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                         "ahead is covered within the first 60 degrees)")
     p.add_argument("--stream-runs", type=int, default=3, metavar="K",
                    help="streamed sweeps (default 3; 0 skips the stream figures)")
+    p.add_argument("--walk-scene", default="scenes/corridor_doors.yaml", metavar="SCENE",
+                   help="the scene walked in continuous mode for its update rate (default "
+                        "scenes/corridor_doors.yaml)")
+    p.add_argument("--walk-steps", type=int, default=8, metavar="K",
+                   help="half-metre steps walked in continuous mode, one every half second "
+                        "(default 8; 0 skips the continuous-mode figures)")
     p.set_defaults(func=run)
 
 
@@ -169,6 +175,10 @@ def run(config: Config, args: argparse.Namespace) -> int:
     load_scene(resolve_path(args.scene))      # a bad scene fails before any figure
     if args.stream_runs:
         load_scene(resolve_path(args.stream_scene))
+    if not 0 <= args.walk_steps <= 100:
+        raise InputError("bench: expected --walk-steps from 0 to 100")
+    if args.walk_steps:
+        load_scene(resolve_path(args.walk_scene))
     results = []
     for n in args.points:
         runs = args.runs if n <= 2_000_000 else min(args.runs, 3)
@@ -179,6 +189,13 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if args.stream_runs:
         print(f"Streaming {args.stream_scene}, {args.stream_runs} sweeps", file=sys.stderr)
         stream = bench_stream(config, args.stream_scene, args.lead_in, args.stream_runs)
+    continuous = None
+    if args.walk_steps:
+        from app.console.continuous import measure_walk
+
+        print(f"Walking {args.walk_scene} in continuous mode, {args.walk_steps} steps",
+              file=sys.stderr)
+        continuous = measure_walk(config, args.walk_scene, args.walk_steps)
     speech = None
     if not args.no_speech:
         try:
@@ -194,7 +211,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
               "open3d_threads": o3d.utility.get_max_threads(),
               "process_peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
                                            / 1024, 1),
-              "analysis": results, "stream": stream, "speech": speech}
+              "analysis": results, "stream": stream, "speech": speech,
+              "continuous": continuous}
     for r in results:
         m = r["median_ms"]
         steps = ", ".join(f"{k.replace('_', ' ')} {v:.1f}" for k, v in m.items()
@@ -207,6 +225,14 @@ def run(config: Config, args: argparse.Namespace) -> int:
               f"memory {r['peak_traced_mb']} megabytes")
     if stream is not None:
         _print_stream(stream, speech)
+    if continuous is not None:
+        c = continuous
+        print(f"Continuous mode, {c['steps']} steps in {c['walk_s']:g} seconds: "
+              f"{c['updates_per_second']} fused scans a second (target at least 1), a "
+              f"background scan and its analysis median {c['scan_median_ms']} milliseconds "
+              f"({c['scan_process_median_ms']} of the worker's processor time), a step "
+              f"answered from the fused map median {c['step_answer_median_ms']} milliseconds "
+              f"(with a whole scan instead: {c['scan_step_median_ms']})")
     if speech and speech.get("available"):
         print(f"Speech, written to a pipe (no sound card here): request to first audio "
               f"{speech['first_audio_ms']:.1f} milliseconds (target under "

@@ -25,6 +25,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--mode", choices=["self-voicing", "screen-reader", "speech-only"],
                    default=None, help="self-voicing: speech and text; screen-reader: text "
                                       "only; speech-only: no text (default: console.mode)")
+    p.add_argument("--continuous", action="store_true", default=None,
+                   help="continuous mode: scans repeat while you walk in a simulated scene, "
+                        "fused into one map that remembers what is behind you; only changes "
+                        "are said (the c key turns it on and off; default: "
+                        "console.continuous)")
     p.add_argument("--log", metavar="FILE", nargs="?", const="", default=None,
                    help="append every event of the session to FILE as JSON lines; --log "
                         "alone (after SOURCE): a new file in trial.log_dir, by default "
@@ -47,6 +52,9 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if getattr(args, "mode", None):
         config = dataclasses.replace(
             config, console=dataclasses.replace(config.console, mode=args.mode))
+    if getattr(args, "continuous", None):
+        config = dataclasses.replace(
+            config, console=dataclasses.replace(config.console, continuous=True))
     default_log = args.log == ""
     if default_log:   # the default folder of logs is made when missing
         from app.resources import stamped_log

@@ -45,8 +45,6 @@ SAME_ITEM_M = 0.6
 same thing, and stays selected."""
 MEMORY_CELL_M = 0.1
 """Cell size of the memory of the floor seen on earlier scans (scene coordinates)."""
-KEY_POLL_S = 0.02
-"""While the first scan runs, the worker looks for keys this often (seconds)."""
 FLOOR_CHECK_BEYOND_M = 0.5
 """The floor that must be seen before a step forward runs from the step's end to this far
 beyond the body's front (nearer, the scanner's blind cone hides the floor until a step
@@ -57,30 +55,13 @@ def run_keys(session: SessionCore, keys: queue.Queue[str | None], start: bool,
              after: Callable[[], None] | None = None) -> None:
     """A front end's worker: ``session.start()`` (when ``start``), then every key of ``keys``
     in order until the session is over or ``None`` comes; a failing action is logged, never
-    fatal. ``after`` runs after the start and after each key (the prompt's redraw).
-
-    The start (the first scan) runs beside the worker: a key pressed meanwhile is answered
-    at once (:meth:`SessionCore.acknowledge`: information speech cut, "Scanning" said) and
-    done, in order, when the start is over.
-    """
-    early: list[str | None] = []
+    fatal. ``after`` runs after the start and after each key (the prompt's redraw)."""
     if start:
-        starter = threading.Thread(target=_start, args=(session,), name="guidedog-start",
-                                   daemon=True)
-        starter.start()
-        while starter.is_alive():
-            try:
-                name = keys.get(timeout=KEY_POLL_S)
-            except queue.Empty:
-                continue
-            if name is not None and not early:
-                session.acknowledge(name)
-            early.append(name)
-        starter.join()
-        if after is not None and not early:
+        session.start()
+        if after is not None:
             after()
     while not session.done:
-        name = early.pop(0) if early else keys.get()
+        name = keys.get()
         if name is None:
             break
         try:
@@ -89,13 +70,6 @@ def run_keys(session: SessionCore, keys: queue.Queue[str | None], start: bool,
             log.exception("key %s failed", name)
         if after is not None:
             after()
-
-
-def _start(session: SessionCore) -> None:
-    try:
-        session.start()
-    except Exception:  # a failed start is logged; the keys are still answered
-        log.exception("the start failed")
 
 
 def priority_of(hazard: Mapping[str, Any]) -> Priority:
@@ -173,8 +147,13 @@ class SessionCore:
         self.memory: dict[tuple[int, int], int] = {}
         self.history_pos: int | None = None
         self.floor_unseen = False
-        self.started = False
-        """:meth:`start` is over (the first scan taken, or failed, and said)."""
+        self.fuse: Callable[[dict[str, Any]], dict[str, Any]] | None = None
+        """Turns a fresh scan's model into the one browsed (``app.console.continuous``: the
+        items with ids stable across rescans, in continuous mode the fused map); None: as
+        it is."""
+        self.answer_step: Callable[[], bool] | None = None
+        """After a step or a turn, answers it without a new scan (continuous mode: from the
+        fused map, the next scan in the background) and returns True; None or False: scan."""
         self._scanning = False
         self._closed = False
         self._lock = threading.RLock()
@@ -261,16 +240,6 @@ class SessionCore:
                 self.say(about, "info")
             self.scan()
             self.say(self.msg("console.ready", keyname=self.key_for("help")), "info")
-            self.started = True
-
-    def acknowledge(self, name: str) -> None:
-        """Answer a key pressed while the first scan runs, before it is done: information
-        speech is cut (never a warning) and "Scanning" said, so the user knows the key was
-        heard and why its answer waits."""
-        if name in self.keys or name in ("c-c", "c-d"):
-            self.announcer.hush()
-            self.say(self.msg("console.scanning"), "browse",
-                     still_true=lambda: not self.started)
 
     def close(self, reason: str = "quit", wait_s: float = 3.0) -> None:
         """End the session: let speech finish (up to ``wait_s``), log ``session_end``, close
@@ -392,6 +361,12 @@ class SessionCore:
         if old is None or where is None or self.model is None:
             return
         kind = str(old.get("kind"))
+        if self.fuse is not None and old.get("id") is not None:   # ids stable across rescans
+            for i, item in enumerate(browse.items_of(self.model, kind)):
+                if item.get("id") == old.get("id"):
+                    self.cursor[kind] = i
+                    self.select(item)
+                    return
         here = self.to_user(where)
         best, best_d = None, SAME_ITEM_M
         for i, item in enumerate(browse.items_of(self.model, kind)):
@@ -453,11 +428,19 @@ class SessionCore:
             if survey is None:
                 return False
             self.scans += 1
-            self.model = survey.model
-            self.modal = None
-            self._keep_selection()
+            model = survey.model if self.fuse is None else self.fuse(survey.model)
             self.emit("scan_done", points=survey.points,
                       duration_ms=round(survey.duration_ms, 1), model=f"scan-{self.scans}")
+            self.take_model(model, after_walk=after_walk)
+            return True
+
+    def take_model(self, model: dict[str, Any], *, after_walk: bool) -> None:
+        """Make ``model`` the one browsed (the selection kept) and say what it shows: after a
+        walk the warnings of what is on the way, else the hazards and the summary."""
+        with self._lock:
+            self.model = model
+            self.modal = None
+            self._keep_selection()
             hazards = browse.items_of(self.model, "hazard")
             if after_walk:
                 self._say_alerts(self.tracker.step(hazards, self.to_world, self.to_user))
@@ -467,10 +450,9 @@ class SessionCore:
             else:
                 self._call_out_hazards(hazards)
                 self.tracker.seen(hazards, self.to_world)
-                self.say(self.phraser.model_summary(survey.model), "info")
+                self.say(self.phraser.model_summary(self.model), "info")
             self._check_floor(after_walk)
             self._remember()
-            return True
 
     def _progress(self, points: int) -> None:
         self.say(self.msg("console.analysing", points), "progress",
@@ -589,7 +571,7 @@ class SessionCore:
                 self.say(self.msg(key, round(abs(turn))))
                 self.emit("walk", position=list(r.position), heading=round(r.heading, 1),
                           turn=turn)
-                self.scan(after_walk=True)
+                self._look_after_step()
                 self._after(results[-1:])
             remaining, sign = abs(forward), (1.0 if forward >= 0 else -1.0)
             while remaining > 1e-9 and not self.done:
@@ -615,9 +597,14 @@ class SessionCore:
                 self.say(self.msg(key, distance=self.phraser.distance(d)))
                 self.emit("walk", position=[round(v, 3) for v in walker.position],
                           heading=round(walker.heading, 1), distance=round(sign * d, 3))
-                self.scan(after_walk=True)
+                self._look_after_step()
                 self._after(results[-1:])
             return results
+
+    def _look_after_step(self) -> None:
+        """After a turn or a step: :attr:`answer_step` (continuous mode), else a new scan."""
+        if self.answer_step is None or not self.answer_step():
+            self.scan(after_walk=True)
 
     def _after(self, results: list[StepResult]) -> None:
         for hook in self.after_walk:

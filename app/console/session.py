@@ -20,7 +20,7 @@ from __future__ import annotations
 from typing import Any
 
 from app.config import Config
-from app.console import elements, guiding, moves, nav
+from app.console import continuous, elements, guiding, moves, nav
 from app.console.actions import ACTIONS, check_key_map
 from app.console.announcer import Announcer, Mode, Printer
 from app.console.core import SessionCore, save_setting
@@ -29,7 +29,7 @@ from app.console.surveyors import SourceSurveyor, Surveyor
 from app.phrasing import Phraser
 from app.speech import Backend, NoneBackend, make_speaker
 
-ACTION_MODULES = (nav, elements, moves, guiding)
+ACTION_MODULES = (nav, elements, moves, guiding, continuous)
 """The modules whose actions a session has (imported for their registrations)."""
 
 
@@ -44,6 +44,7 @@ class ConsoleSession(SessionCore):
         self.guide = guiding.Guide(self)
         self.after_walk.append(self.guide.after_step)
         self.on_close.append(self.guide.close)
+        self.continuous = continuous.Continuous(self)
 
     def details_text(self, item: dict[str, Any]) -> str:
         """The Enter key's phrase: the item, its state and its sizes."""

@@ -225,6 +225,7 @@ console:
     turn_right: turn right
     guide: guide me to the current item
     stop_guidance: stop guidance
+    continuous: continuous mode on or off
     quit: quit
   part:
     wall: wall
@@ -345,3 +346,11 @@ browsing:
 stream:
   gone: "Correction: {item}: not there after all"
   not_urgent: "Correction: {item}: not urgent"
+
+# Continuous mode (app/console/continuous.py): only what changed is said.
+continuous:
+  "on": "Continuous mode on: scans repeat while you walk; only changes are said"
+  "off": Continuous mode off
+  new: "New: {what}"
+  gone: "Gone: {what}"
+  moved: "{what}, now {distance}, {direction}"

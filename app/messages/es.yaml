@@ -211,6 +211,7 @@ console:
     turn_right: girar a la derecha
     guide: guiarme al elemento actual
     stop_guidance: detener la guía
+    continuous: modo continuo sí o no
     quit: salir
   part:
     wall: pared
@@ -385,3 +386,11 @@ browsing:
 stream:
   gone: "Corrección: {item}: al final no está"
   not_urgent: "Corrección: {item}: no es urgente"
+
+# Continuous mode (app/console/continuous.py): only what changed is said.
+continuous:
+  "on": "Modo continuo activado: los escaneos se repiten mientras camina; solo se dicen los cambios"
+  "off": Modo continuo desactivado
+  new: "Nuevo: {what}"
+  gone: "Ya no está: {what}"
+  moved: "{what}, ahora {distance}, {direction}"

@@ -211,6 +211,7 @@ console:
     turn_right: snu til høyre
     guide: led meg til det valgte
     stop_guidance: stopp veiledningen
+    continuous: kontinuerlig modus på eller av
     quit: avslutt
   part:
     wall: vegg
@@ -380,3 +381,11 @@ browsing:
 stream:
   gone: "Retting: {item}: er ikke der likevel"
   not_urgent: "Retting: {item}: ikke akutt"
+
+# Continuous mode (app/console/continuous.py): only what changed is said.
+continuous:
+  "on": "Kontinuerlig modus på: skanningene gjentas mens du går; bare endringer sies"
+  "off": Kontinuerlig modus av
+  new: "Ny: {what}"
+  gone: "Borte: {what}"
+  moved: "{what}, nå {distance}, {direction}"

@@ -20,7 +20,8 @@ def test_bench_reports_the_first_warning_and_the_cost_per_block(tmp_path, capsys
     scene = tmp_path / "stairwell_nearer.yaml"
     scene.write_text(text.replace("position: [1.5, 2.0]", "position: [2.0, 2.0]", 1))
     rc = main(["bench", "--points", "1000", "--runs", "1", "--no-speech", "--stream-runs", "1",
-               "--lead-in", "30", "--stream-scene", str(scene), "--out", str(out)])
+               "--lead-in", "30", "--stream-scene", str(scene), "--walk-steps", "0",
+               "--out", str(out)])
     printed = capsys.readouterr().out
     assert rc == 0
     stream = json.loads(out.read_text())["stream"]

@@ -138,7 +138,7 @@ def test_escape_stops_speech(harness, make_model, wait_for):
     h = harness(models=[make_model()], seconds_per_word=0.08)
     h.wait_said("Ready", timeout=60)
     n = len(h.backend.records)
-    h.press("?", said="Help, 43 keys")
+    h.press("?", said="Help, 44 keys")
     h.press("escape")
     wait_for(lambda: h.backend.records[-1].end is not None, what="help to be cut off")
     help_record = next(r for r in h.backend.records[n:] if r.text.startswith("Help"))
