@@ -8,6 +8,7 @@ and the bottom of a stairwell is lower than the landing.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,14 +64,23 @@ def lowest_ray_deg(points: np.ndarray, up: np.ndarray) -> float:
 
     A robust minimum (the 0.2th percentile of the returns' elevations, so a few stray points
     do not count): about 90 for a spinning laser that sees its own foot, about 25 for a
-    Velodyne, the lower edge of the field of view for a depth camera.
+    Velodyne, the lower edge of the field of view for a depth camera. Measured on at most
+    SAMPLE_POINTS returns evenly spaced through the cloud, once per analysis.
     """
     if len(points) == 0:
         return 90.0
-    rng = np.linalg.norm(points, axis=1)
+    pts = points[_spaced(len(points), SAMPLE_POINTS)]
+    rng = np.sqrt(np.einsum("ij,ij->i", pts, pts))
     ok = rng > 1e-6
-    el = np.degrees(np.arcsin(np.clip(points[ok] @ up / rng[ok], -1.0, 1.0)))
-    return float(-np.percentile(el, 0.2)) if len(el) else 90.0
+    if not ok.any():
+        return 90.0
+    sine = np.percentile(pts[ok] @ up / rng[ok], 0.2)     # the elevation's sine: monotonic
+    return float(-np.degrees(np.arcsin(np.clip(sine, -1.0, 1.0))))
+
+
+def _spaced(n: int, size: int) -> np.ndarray:
+    """At most ``size`` indices evenly spaced through ``n`` (deterministic)."""
+    return np.arange(n) if n <= size else np.linspace(0, n - 1, size).astype(np.int64)
 
 
 def near_radius(height: float, lowest_deg: float) -> float:
@@ -85,6 +95,315 @@ def near_radius(height: float, lowest_deg: float) -> float:
     return float(min(ring, 50.0) + NEAR_RADIUS_M)
 
 
+SAMPLE_POINTS = 10000     # the lowest ray and the walls' returns are measured on this many
+SUPPORT_SAMPLE = 4000     # a plane's support near the foot is counted on this many of its points
+SEARCH_DEG = 20.0         # the floor searched for within this many degrees of the up hint
+SEARCH_PLANES = 3         # level surfaces the floor search adds at most
+SEARCH_MIN_POINTS = 20    # ... each holding at least this many returns
+SEARCH_CELL_M = 2.0       # local hypotheses draw their points within a cell this wide
+LOW_BAND_DEG = 5.0        # the lowest rays: within this many degrees of the lowest
+BEARING_STEP_DEG = 5.0    # a floor they miss gives way to a lower one they meet seen before it
+BEFORE_SHARE = 0.7        # ... on this share of the bearings (sectors this wide) both are seen
+BAND_SUPPORT_SHARE = 0.4  # ... or holding this share of its support
+WALL_BELOW_M = 0.25       # wall returns this far below a level surface: it is no floor
+FLOOR_SHARE = 0.3         # ... or holding less than this share of the returns below the scanner
+BELOW_SHARE = 0.2         # a floor with this share of its support below it may be a table top
+CEILING_ABOVE_M = 0.3     # a level plane this far above the scanner is a ceiling
+STRUCTURE_DEG = 5.0       # a floor within this of the ceiling's normal or square to the walls
+ABSORB_SHARE = 0.7        # a plane with this share of its points on a found surface is part of it
+SURFACE_CONTRAST = 2.0    # a found surface: this many times denser than the returns beside it
+MIN_SPREAD_M = 0.3        # an inlier set narrower than this across keeps its hypothesis' normal
+
+
+def _support(points: np.ndarray, plane: Plane, radius: float) -> int:
+    """How many of ``plane``'s points lie within ``radius`` of the scanner's foot on it."""
+    return int(_near_mask(points, plane, radius).sum())
+
+
+def _supports(points: np.ndarray, plane: Plane, radii: tuple[float, ...]) -> list[int]:
+    """How many of ``plane``'s points lie within each of ``radii`` of the foot on it (counted
+    on at most SUPPORT_SAMPLE of them, evenly spaced, and scaled)."""
+    pick = _spaced(len(plane.inliers), SUPPORT_SAMPLE)
+    rel = points[plane.inliers[pick]] + plane.offset * plane.normal
+    rel -= np.outer(rel @ plane.normal, plane.normal)
+    d2 = np.einsum("ij,ij->i", rel, rel)
+    scale = len(plane.inliers) / max(len(pick), 1)
+    return [int(round(np.count_nonzero(d2 < r * r) * scale)) for r in radii]
+
+
+def _wall_points(points: np.ndarray, planes: list[Plane], up: np.ndarray,
+                 tolerance_deg: float) -> tuple[np.ndarray, float]:
+    """The returns on the planes within ``tolerance_deg`` of vertical (walls): at most
+    SAMPLE_POINTS of them evenly spaced, ``(K, 3)``, and how many returns each stands for."""
+    sin_v = np.sin(np.deg2rad(tolerance_deg))
+    idx = [p.inliers for p in planes if abs(float(p.normal @ up)) < sin_v]
+    if not idx:
+        return np.zeros((0, 3)), 1.0
+    every = np.concatenate(idx)
+    pick = _spaced(len(every), SAMPLE_POINTS)
+    return points[every[pick]], len(every) / len(pick)
+
+
+def band_radius(height: float, lowest_deg: float) -> float:
+    """The radius about the foot within which the sensor's lowest rays, those within
+    LOW_BAND_DEG of the lowest, meet a floor ``height`` below (at most :func:`near_radius`)."""
+    depression = np.deg2rad(min(max(lowest_deg - LOW_BAND_DEG, 1.0), 89.0))
+    return float(min(max(height, 0.0) / np.tan(depression), near_radius(height, lowest_deg)))
+
+
+def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest: float,
+            cfg: AnalysisConfig, walls: tuple[np.ndarray, float]) -> int | None:
+    """The floor among the candidate planes, or None.
+
+    A candidate needs enough support near the scanner's foot (within :func:`near_radius`),
+    and fewer wall returns more than WALL_BELOW_M below it than that support (walls stand on
+    the floor: a table top, or a sliver of a lidar's rings on the walls, has the walls going
+    on below it). The floor is the one with the most support near the foot (the lower one on
+    a tie), unless the sensor's lowest rays do not meet it (too few returns within
+    :func:`band_radius`) and a lower one they meet holds BAND_SUPPORT_SHARE of its support or
+    lies before it along its bearings: then that one (a camera's view of a platform ahead or
+    beside, larger than the floor seen before it).
+    """
+    need = max(SEARCH_MIN_POINTS, cfg.min_plane_points // 4)
+    wall_pts, weight = walls
+    scored = []
+    for i in cands:
+        p = oriented[i]
+        n, band = _supports(points, p, (near_radius(p.offset, lowest),
+                                        band_radius(p.offset, lowest)))
+        if n < need:
+            continue
+        if np.count_nonzero(wall_pts @ p.normal + p.offset < -WALL_BELOW_M) * weight > n:
+            continue
+        scored.append((n, -p.offset, i, band >= need))
+    if not scored:
+        return None
+    n, neg_offset, i, met = max(scored)
+    if not met:
+        lower = [s for s in scored if s[3] and s[1] < neg_offset
+                 and (s[0] >= BAND_SUPPORT_SHARE * n
+                      or _before(points, oriented[s[2]], oriented[i]))]
+        if lower:
+            return max(lower)[2]
+    return i
+
+
+def _nearest_by_bearing(points: np.ndarray, plane: Plane, x: np.ndarray,
+                        y: np.ndarray) -> np.ndarray:
+    """The horizontal distance of a plane's nearest return in each BEARING_STEP_DEG sector
+    about the foot (inf where it has none)."""
+    rel = points[plane.inliers]
+    az = np.degrees(np.arctan2(rel @ y, rel @ x)) % 360.0
+    sector = (az // BEARING_STEP_DEG).astype(np.int64)
+    out = np.full(int(np.ceil(360.0 / BEARING_STEP_DEG)), np.inf)
+    np.minimum.at(out, sector, np.hypot(rel @ x, rel @ y))
+    return out
+
+
+def _before(points: np.ndarray, lower: Plane, higher: Plane) -> bool:
+    """Whether ``lower`` is seen before ``higher`` along most of the bearings both are seen
+    on (BEFORE_SHARE of them), and along at least half of the bearings ``higher`` is seen on:
+    the higher surface then begins beyond the lower one, as a platform ahead does."""
+    x, y = _level_axes(higher.normal)
+    a = _nearest_by_bearing(points, lower, x, y)
+    b = _nearest_by_bearing(points, higher, x, y)
+    both = np.isfinite(a) & np.isfinite(b)
+    seen = int(np.isfinite(b).sum())
+    return bool(seen and both.sum() >= 0.5 * seen
+                and (a[both] < b[both]).sum() >= BEFORE_SHARE * both.sum())
+
+
+def _level_axes(up: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit axes square to ``up`` and to each other (for bearings about the foot)."""
+    x = np.cross(up, [0.0, 0.0, 1.0] if abs(up[2]) < 0.9 else [1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    return x, np.cross(up, x)
+
+
+def _structural_up(planes: list[Plane], up: np.ndarray) -> list[np.ndarray]:
+    """Normals the floor is likely to have, from the room's structure, the surest first: the
+    cross product of the two largest walls that are not parallel (the floor is square to
+    both), then a level plane above the scanner (a ceiling, or a sliver of a lidar's rings on
+    the walls above)."""
+    cos_s = np.cos(np.deg2rad(SEARCH_DEG))
+    sin_v = np.sin(np.deg2rad(SEARCH_DEG))
+    out = []
+    walls = [p.normal for p in planes if abs(float(p.normal @ up)) < sin_v]
+    for k, a in enumerate(walls[:4]):
+        for b in walls[k + 1:4]:
+            c = np.cross(a, b)
+            if not out and np.linalg.norm(c) > np.sin(np.deg2rad(30.0)):
+                c /= np.linalg.norm(c)
+                out.append(c if c @ up >= 0 else -c)
+    for p in planes:
+        q = p.oriented(up)
+        if q.offset <= -CEILING_ABOVE_M and float(q.normal @ up) >= cos_s:
+            out.append(q.normal)
+            break
+    return out
+
+
+def _search_level(points: np.ndarray, idx: np.ndarray, up: np.ndarray,
+                  normals: list[np.ndarray], walls: tuple[np.ndarray, float],
+                  cfg: AnalysisConfig,
+                  rng: np.random.Generator) -> tuple[np.ndarray, float, np.ndarray] | None:
+    """The best near-level plane through the points ``idx``: RANSAC whose hypotheses are
+    triples drawn anywhere, triples drawn within one SEARCH_CELL_M cell (a sparse ring of a
+    lidar's returns on the ground), and the structure's normals through single points (a
+    short arc of floor that fixes the height but not the tilt). Returns the normal (along
+    ``up``), the offset and the inliers (indices into ``points``), or None."""
+    m = len(idx)
+    pts = points[idx]
+    h = cfg.ransac_iterations
+    a = rng.integers(0, m, h)
+    far = rng.integers(0, m, (2, h))
+    cell = np.floor(pts / SEARCH_CELL_M).astype(np.int64)
+    key = (cell[:, 0] * 100003 + cell[:, 1]) * 100003 + cell[:, 2]
+    order = np.argsort(key, kind="stable")
+    sk = key[order]
+    start = np.searchsorted(sk, sk, side="left")
+    size = np.searchsorted(sk, sk, side="right") - start
+    inv = np.empty(m, dtype=np.int64)
+    inv[order] = np.arange(m)
+    s0 = start[inv[a]]
+    n0 = size[inv[a]]
+    near = order[s0[None, :] + (rng.random((2, h)) * n0[None, :]).astype(np.int64)]
+    tri_a = np.concatenate([a, a])
+    tri_b = np.concatenate([far[0], near[0]])
+    tri_c = np.concatenate([far[1], near[1]])
+    p0 = pts[tri_a]
+    nrm = np.cross(pts[tri_b] - p0, pts[tri_c] - p0)
+    length = np.linalg.norm(nrm, axis=1)
+    ok = length > 1e-3
+    nrm = nrm[ok] / length[ok, None]
+    nrm *= np.sign(nrm @ up)[:, None]
+    off = -np.einsum("ij,ij->i", nrm, p0[ok])
+    if normals:
+        b = rng.integers(0, m, min(h, 4 * m))
+        sn = np.repeat(np.asarray(normals), len(b), axis=0)
+        nrm = np.concatenate([nrm, sn])
+        off = np.concatenate([off, -np.einsum("ij,ij->i", sn, np.tile(pts[b], (len(normals), 1)))])
+    # the room's structure, when it tells, fixes the floor's tilt within STRUCTURE_DEG
+    ref, tol = (normals[0], STRUCTURE_DEG) if normals else (up, SEARCH_DEG)
+    level = nrm @ ref >= np.cos(np.deg2rad(tol))
+    if not level.any():
+        return None
+    nrm, off = nrm[level], off[level]
+    sub = pts[np.linspace(0, m - 1, min(m, cfg.ransac_sample_points)).astype(np.int64)]
+    score = np.count_nonzero(np.abs(nrm @ sub.T + off[:, None]) < cfg.ransac_distance_m,
+                             axis=1)
+    w, weight = walls
+    if len(w):
+        w = w[_spaced(len(w), cfg.ransac_sample_points)]
+        under = np.count_nonzero(nrm @ w.T + off[:, None] < -WALL_BELOW_M, axis=1)
+        score[under * weight * len(walls[0]) / len(w) > score * m / len(sub)] = 0
+    if not score.any():
+        return None
+    best = int(np.argmax(score))
+    normal, offset = nrm[best], float(off[best])
+    inl = np.abs(pts @ normal + offset) < cfg.ransac_distance_m
+    for _ in range(2):
+        if inl.sum() < 3:
+            return None
+        q = pts[inl]
+        flat = q - np.outer(q @ normal, normal)
+        spread = np.linalg.eigvalsh(np.cov(flat.T)) if len(q) > 3 else np.zeros(3)
+        if np.sqrt(max(spread[1], 0.0)) >= MIN_SPREAD_M:
+            n2, o2 = fit_plane(q)
+            if n2 @ up < 0:
+                n2, o2 = -n2, -o2
+            if n2 @ ref >= np.cos(np.deg2rad(tol)):
+                normal, offset = n2, o2
+        else:
+            offset = float(-np.median(q @ normal))
+        inl = np.abs(pts @ normal + offset) < cfg.ransac_distance_m
+    # a surface, not a slab through scattered returns: denser on it than in the slabs beside
+    # it (twice as thick together)
+    dist = np.abs(pts @ normal + offset)
+    beside = np.count_nonzero((dist >= cfg.ransac_distance_m) & (dist < 3 * cfg.ransac_distance_m))
+    if inl.sum() < SURFACE_CONTRAST * beside / 2:
+        return None
+    return normal, offset, idx[inl]
+
+
+def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest: float,
+                 cfg: AnalysisConfig) -> list[Plane]:
+    """The planes, with the level surfaces below the scanner that repeated RANSAC missed.
+
+    Repeated RANSAC takes the largest planes first and draws its points close together, so a
+    sparse floor (a lidar's rings on the ground, a short arc of it between furniture) may be
+    left out or cut into slivers that cross the rings. When the planes hold no floor with
+    support near the foot, or the floor they hold has a large share of returns below it (a
+    table top or a sliver above the real ground) or holds only a small share of the returns
+    below the scanner (a sliver below it), the returns below the scanner that lie on no wall
+    are searched for up to SEARCH_PLANES level surfaces, each added as a plane; the floor
+    is then chosen among all of them by the usual rule.
+
+    Args:
+        points: the cloud the planes were found in.
+        planes: the planes, in the order found.
+        up: the rough up direction (sensor frame, unit).
+        lowest: how far below level the sensor's lowest rays look (:func:`lowest_ray_deg`).
+        cfg: thresholds.
+    """
+    if len(points) < SEARCH_MIN_POINTS:
+        return planes
+    t0 = time.perf_counter()
+    oriented = [p.oriented(up) for p in planes]
+    cos_w = np.cos(np.deg2rad(SEARCH_DEG))
+    below = [i for i, p in enumerate(oriented)
+             if p.offset >= cfg.min_sensor_height_m and float(p.normal @ up) >= cos_w]
+    chosen = _choose(points, oriented, below, lowest, cfg,
+                     _wall_points(points, planes, up, cfg.vertical_tolerance_deg))
+    height = points @ up
+    # the up hint may be SEARCH_DEG off: walls are what lies within that of vertical
+    sin_v = np.sin(np.deg2rad(SEARCH_DEG))
+    on_wall = np.zeros(len(points), dtype=bool)
+    for p in planes:
+        if abs(float(p.normal @ up)) < sin_v:
+            on_wall[p.inliers] = True
+    low = height < -cfg.min_sensor_height_m
+    if chosen is not None:
+        p = oriented[chosen]
+        radius = near_radius(p.offset, lowest)
+        deep = np.flatnonzero(points @ p.normal + p.offset < -WALL_BELOW_M)
+        deep = deep[~on_wall[deep] & low[deep]]
+        flat = points[deep] - np.outer(height[deep], up)
+        under = int(np.count_nonzero(np.einsum("ij,ij->i", flat, flat) < radius**2))
+        free_n = int(np.count_nonzero(low)) - int(np.count_nonzero(low & on_wall))
+        if under < BELOW_SHARE * _supports(points, p, (radius,))[0] \
+                and len(p.inliers) >= FLOOR_SHARE * free_n:
+            return planes
+    walls = _wall_points(points, planes, up, SEARCH_DEG)
+    free = low & ~on_wall
+    normals = _structural_up(planes, up)
+    rng = np.random.default_rng(cfg.seed + 7919)
+    out = list(planes)
+    for _ in range(SEARCH_PLANES):
+        idx = np.flatnonzero(free)
+        if len(idx) < SEARCH_MIN_POINTS:
+            break
+        found = _search_level(points, idx, up, normals, walls, cfg, rng)
+        if found is None or len(found[2]) < SEARCH_MIN_POINTS:
+            break
+        normal, offset, inliers = found
+        free[inliers] = False
+        # the planes that are slivers of this surface (most of their points on it) are it
+        keep, absorbed = [], [inliers]
+        for p in out:
+            on = np.abs(points[p.inliers] @ normal + offset) < cfg.ransac_distance_m
+            if abs(float(p.normal @ up)) < sin_v or on.mean() < ABSORB_SHARE:
+                keep.append(p)
+            else:
+                absorbed.append(p.inliers)
+        out = keep
+        inliers = np.unique(np.concatenate(absorbed))
+        free[inliers] = False
+        out.append(Plane(normal, offset, inliers, (time.perf_counter() - t0) * 1000.0))
+        t0 = time.perf_counter()
+    return out
+
+
 def _near_mask(points: np.ndarray, plane: Plane, radius: float) -> np.ndarray:
     """Which of the plane's points lie within ``radius`` of the scanner's foot on it."""
     pts = points[plane.inliers]
@@ -95,7 +414,8 @@ def _near_mask(points: np.ndarray, plane: Plane, radius: float) -> np.ndarray:
 
 
 def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
-                 cfg: AnalysisConfig) -> tuple[list[str], Floor | None, int | None]:
+                 cfg: AnalysisConfig, lowest: float | None = None,
+                 ) -> tuple[list[str], Floor | None, int | None]:
     """Give each plane a role and choose the floor and the ceiling.
 
     Args:
@@ -103,6 +423,8 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         planes: the planes, in the order found.
         up: the rough up direction (sensor frame, unit).
         cfg: thresholds.
+        lowest: how far below level the sensor's lowest rays look (None: measured here by
+            :func:`lowest_ray_deg`; the pipeline measures it once and passes it).
 
     Returns:
         ``(roles, floor, ceiling_index)``: a role per plane (floor, ceiling, wall, other), the
@@ -118,14 +440,12 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         c = float(p.normal @ up)
         roles.append("wall" if abs(c) < sin_v else "other")
 
-    lowest = lowest_ray_deg(points, up)
-    radius = {i: near_radius(p.offset, lowest) for i, p in enumerate(oriented)}
+    if lowest is None:
+        lowest = lowest_ray_deg(points, up)
+    walls = _wall_points(points, planes, up, cfg.vertical_tolerance_deg)
 
     def best(cands: list[int]) -> int | None:
-        scored = [(int(_near_mask(points, oriented[i], radius[i]).sum()), -oriented[i].offset, i)
-                  for i in cands]
-        scored = [s for s in scored if s[0] >= max(20, cfg.min_plane_points // 4)]
-        return max(scored)[2] if scored else None
+        return _choose(points, oriented, cands, lowest, cfg, walls)
 
     below = [i for i, p in enumerate(oriented) if p.offset >= cfg.min_sensor_height_m]
     level = [i for i in below if float(oriented[i].normal @ up) >= cos_h]
@@ -144,8 +464,12 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
     if chosen is not None:
         roles[chosen] = "floor"
         p = oriented[chosen]
-        pts = points[p.inliers]
-        near = _near_mask(points, p, radius[chosen] + NEAR_RADIUS_M)
+        # refit on its points near the foot (at most SAMPLE_POINTS of them, evenly spaced)
+        pts = points[p.inliers[_spaced(len(p.inliers), SAMPLE_POINTS)]]
+        rel = pts + p.offset * p.normal
+        rel -= np.outer(rel @ p.normal, p.normal)
+        near = np.einsum("ij,ij->i", rel, rel) < (near_radius(p.offset, lowest)
+                                                  + NEAR_RADIUS_M) ** 2
         normal, offset = fit_plane(pts[near] if near.sum() >= 50 else pts)
         if normal @ up < 0:
             normal, offset = -normal, -offset
@@ -179,7 +503,8 @@ FAR_GROUND_SHARE = 0.5    # ... in this share of the directions around is open g
 FULL_VIEW_DEG = 75.0      # a sensor whose lowest rays look this far down sees all round
 
 
-def setting(points: np.ndarray, floor: Floor, ceiling: bool) -> str:
+def setting(points: np.ndarray, floor: Floor, ceiling: bool,
+            lowest: float | None = None) -> str:
     """Indoors, outdoors or unknown, from evidence.
 
     Indoors: a ceiling plane, or returns overhead (a roof RANSAC did not fit as one plane).
@@ -203,14 +528,14 @@ def setting(points: np.ndarray, floor: Floor, ceiling: bool) -> str:
     flat = points[ground] - np.outer(height[ground], up)
     far = np.einsum("ij,ij->i", flat, flat) > FAR_GROUND_M**2
     if far.any():
-        x = np.cross(up, [0.0, 0.0, 1.0] if abs(up[2]) < 0.9 else [1.0, 0.0, 0.0])
-        x /= np.linalg.norm(x)
-        y = np.cross(up, x)
+        x, y = _level_axes(up)
         az = np.degrees(np.arctan2(flat[far] @ y, flat[far] @ x)) % 360.0
         sectors = np.unique((az // 10).astype(int))
         if len(sectors) >= FAR_GROUND_SHARE * 36:
             return "outdoors"
-    if overhead == 0 and lowest_ray_deg(points, up) >= FULL_VIEW_DEG:
+    if lowest is None:
+        lowest = lowest_ray_deg(points, up)
+    if overhead == 0 and lowest >= FULL_VIEW_DEG:
         return "outdoors"
     return "unknown"
 

@@ -18,7 +18,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from app.analysis.floor import assign_roles, forward_error, setting, up_hint, user_frame
+from app.analysis.floor import (
+    assign_roles,
+    forward_error,
+    lowest_ray_deg,
+    search_floor,
+    setting,
+    up_hint,
+    user_frame,
+)
 from app.analysis.grid import project
 from app.analysis.planes import Plane, detect_planes
 from app.analysis.result import Analysis, Detector
@@ -106,17 +114,19 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
     t = lap("planes", t)
 
     up = up_hint(planes, cfg, gravity)
+    lowest = lowest_ray_deg(down, up)
+    planes = search_floor(down, planes, up, lowest, cfg)
     # A scanner may stand well off level: a first look with a wide tolerance finds the floor
     # and sets "up" from it, then the roles are given with the configured tolerances.
     wide = dataclasses.replace(cfg, horizontal_tolerance_deg=max(cfg.horizontal_tolerance_deg,
                                                                  UP_SEARCH_DEG))
-    first = assign_roles(down, planes, up, wide)[1]
+    first = assign_roles(down, planes, up, wide, lowest)[1]
     if first is not None:
         up = first.normal
-    roles, floor, ceiling = assign_roles(down, planes, up, cfg)
+    roles, floor, ceiling = assign_roles(down, planes, up, cfg, lowest)
     where = "unknown"
     if floor is not None:
-        where = setting(down, floor, ceiling is not None)
+        where = setting(down, floor, ceiling is not None, lowest)
         if floor.kind == "floor" and where == "outdoors":
             floor = dataclasses.replace(floor, kind="ground")
     if forward is not None and floor is not None:

@@ -45,6 +45,8 @@ SAME_ITEM_M = 0.6
 same thing, and stays selected."""
 MEMORY_CELL_M = 0.1
 """Cell size of the memory of the floor seen on earlier scans (scene coordinates)."""
+KEY_POLL_S = 0.02
+"""While the first scan runs, the worker looks for keys this often (seconds)."""
 FLOOR_CHECK_BEYOND_M = 0.5
 """The floor that must be seen before a step forward runs from the step's end to this far
 beyond the body's front (nearer, the scanner's blind cone hides the floor until a step
@@ -55,13 +57,30 @@ def run_keys(session: SessionCore, keys: queue.Queue[str | None], start: bool,
              after: Callable[[], None] | None = None) -> None:
     """A front end's worker: ``session.start()`` (when ``start``), then every key of ``keys``
     in order until the session is over or ``None`` comes; a failing action is logged, never
-    fatal. ``after`` runs after the start and after each key (the prompt's redraw)."""
+    fatal. ``after`` runs after the start and after each key (the prompt's redraw).
+
+    The start (the first scan) runs beside the worker: a key pressed meanwhile is answered
+    at once (:meth:`SessionCore.acknowledge`: information speech cut, "Scanning" said) and
+    done, in order, when the start is over.
+    """
+    early: list[str | None] = []
     if start:
-        session.start()
-        if after is not None:
+        starter = threading.Thread(target=_start, args=(session,), name="guidedog-start",
+                                   daemon=True)
+        starter.start()
+        while starter.is_alive():
+            try:
+                name = keys.get(timeout=KEY_POLL_S)
+            except queue.Empty:
+                continue
+            if name is not None and not early:
+                session.acknowledge(name)
+            early.append(name)
+        starter.join()
+        if after is not None and not early:
             after()
     while not session.done:
-        name = keys.get()
+        name = early.pop(0) if early else keys.get()
         if name is None:
             break
         try:
@@ -70,6 +89,13 @@ def run_keys(session: SessionCore, keys: queue.Queue[str | None], start: bool,
             log.exception("key %s failed", name)
         if after is not None:
             after()
+
+
+def _start(session: SessionCore) -> None:
+    try:
+        session.start()
+    except Exception:  # a failed start is logged; the keys are still answered
+        log.exception("the start failed")
 
 
 def priority_of(hazard: Mapping[str, Any]) -> Priority:
@@ -147,6 +173,8 @@ class SessionCore:
         self.memory: dict[tuple[int, int], int] = {}
         self.history_pos: int | None = None
         self.floor_unseen = False
+        self.started = False
+        """:meth:`start` is over (the first scan taken, or failed, and said)."""
         self.fuse: Callable[[dict[str, Any]], dict[str, Any]] | None = None
         """Turns a fresh scan's model into the one browsed (``app.console.continuous``: the
         items with ids stable across rescans, in continuous mode the fused map); None: as
@@ -240,6 +268,16 @@ class SessionCore:
                 self.say(about, "info")
             self.scan()
             self.say(self.msg("console.ready", keyname=self.key_for("help")), "info")
+            self.started = True
+
+    def acknowledge(self, name: str) -> None:
+        """Answer a key pressed while the first scan runs, before it is done: information
+        speech is cut (never a warning) and "Scanning" said, so the user knows the key was
+        heard and why its answer waits."""
+        if name in self.keys or name in ("c-c", "c-d"):
+            self.announcer.hush()
+            self.say(self.msg("console.scanning"), "browse",
+                     still_true=lambda: not self.started)
 
     def close(self, reason: str = "quit", wait_s: float = 3.0) -> None:
         """End the session: let speech finish (up to ``wait_s``), log ``session_end``, close

@@ -10,6 +10,7 @@ same route is kept (no zig-zag from re-planning on every noisy scan).
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -30,6 +31,11 @@ FREE_UNDER_USER_M = 0.15
 GIVE_UP_BUMPS = 3
 """After this many bumps or refused steps with no step taken between them (turning on the
 spot is no way forward), guidance says there is no route and stops."""
+STILL_M = 0.05
+"""The user is still where the route was planned when this near it."""
+BLOCK_LOOK_M = 2.0
+"""After a step, the rest of the route is checked for obstacles this far along it: what
+stands farther is seen again, nearer and surer, as the user walks on."""
 SAME_WAY_DEG = 15.0
 """A route planned again round an obstacle seen near the way, whose first leg turns less than
 this from the way being walked, is said as the next instruction, without "Blocked"."""
@@ -201,7 +207,13 @@ class Guide:
         x, y, heading = self.user_pose()
         ins = next_instruction(g.route, Pose(x, y, heading), s.phraser, from_leg=g.leg)
         if not ins.arrived:
-            blocked = bumped[0].what if bumped else self._blocked(g, ins)
+            walker = s.surveyor.walker
+            # a route planned where the user still stands is kept through a turn: the scan
+            # after a turn on the spot shows the same place from another heading, no news
+            planned_here = (walker is not None and math.dist(g.origin, walker.position)
+                            < STILL_M)
+            blocked = (bumped[0].what if bumped else
+                       None if planned_here else self._blocked(g, ins))
             if (blocked is not None or ins.off_route) and self._replan(
                     blocked, None if bumped else ins.turn_deg):
                 return
@@ -222,7 +234,7 @@ class Guide:
         here = (0.0, 0.0)
         points = [here] + [s.to_user(self._route_to_world(p))
                            for p in g.route.waypoints[ins.leg + 1:]]
-        hit = planner.blocked(points)
+        hit = planner.blocked(head_of(points, BLOCK_LOOK_M))
         if hit is None:
             return None
         return self._name_at(hit)
@@ -315,6 +327,21 @@ class Guide:
         cue = g.field.cue(x, y, heading, waypoint=waypoint)
         g.haptics.send(cue)
         s.emit("haptic", resistance=round(cue.resistance, 3), pull=round(cue.pull, 3))
+
+
+def head_of(points: list[tuple[float, float]], length_m: float) -> list[tuple[float, float]]:
+    """The first ``length_m`` metres of the polyline ``points`` (all of it when shorter)."""
+    out = points[:1]
+    left = length_m
+    for a, b in itertools.pairwise(points):
+        d = math.dist(a, b)
+        if d >= left:
+            t = left / d if d > 0 else 0.0
+            out.append((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
+            return out
+        out.append(b)
+        left -= d
+    return out
 
 
 def footprints(model: dict[str, Any]) -> list[np.ndarray]:

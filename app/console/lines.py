@@ -212,7 +212,7 @@ def prompted_stdout(line: PromptLine) -> Iterator[None]:
     """``sys.stdout`` is ``line`` inside the block, so every printed message goes over the
     prompt, then the prompt is wiped and ``sys.stdout`` restored."""
     old = sys.stdout
-    sys.stdout = line  # type: ignore[assignment]
+    sys.stdout = line
     try:
         yield
     finally:

@@ -585,7 +585,8 @@ def _ramp_drop(a: Analysis, fp: FloorHazardParams, mask: np.ndarray, pts: np.nda
     least ``min_step_m`` below the floor, lies right beside the walkable floor (its sides),
     or, for a ramp going up away from the user, where its low end starts beyond the floor's
     edge (the shadow between is the step). A ramp whose sides meet the floor at its level,
-    or walls, makes none. Its height is the deepest such part of the ramp."""
+    or walls, makes none. Its height is about the deepest such part of the ramp (the tenth
+    percentile of its cells' levels: not one stray cell's)."""
     spec = a.grid.spec
     size = spec.shape[0] * spec.shape[1]
     flat, inside = spec.cells(pts[:, :2])
@@ -606,7 +607,8 @@ def _ramp_drop(a: Analysis, fp: FloorHazardParams, mask: np.ndarray, pts: np.nda
     at = np.concatenate(cells)
     depth = med[at[:, 0], at[:, 1]]
     depth = depth[np.isfinite(depth)]
-    height = float(depth.min()) if len(depth) else float(np.nanmin(med[low]))
+    # near the deepest, but not one stray cell's
+    height = float(np.percentile(depth if len(depth) else med[low], 10))
     return FloorHazard(_down_type(height, fp), at, height, {"beside": "ramp"})
 
 

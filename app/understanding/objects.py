@@ -727,8 +727,13 @@ def _join_tables(lab: np.ndarray, count: int, obj: np.ndarray,
             rt, rk = root(kt), root(k)
             if rt == rk or abs(pieces[kt][0] - pieces[k][0]) > 0.12:
                 continue
+            halves = False
             if pieces[k][1] and not (thin(rk) or thin(rt)):
-                continue                         # two wide tops: two tables
+                # two wide tops: two tables, unless they are one top's two halves (a chair's
+                # shadow across it): as high, in line and near
+                halves = _halves(points(rt), points(rk), pieces[kt][0], pieces[k][0])
+                if not halves:
+                    continue
             both = np.vstack([points(rt), points(rk)])
             _, length, width, _ = _rectangle(both[:, :2])
             if length <= p.table_length_max_m and width <= p.table_width_max_m:
@@ -743,6 +748,24 @@ def _join_tables(lab: np.ndarray, count: int, obj: np.ndarray,
     on_legs = {int(dense[r]) for r, ks in groups.items()
                if len(ks) >= 2 and all(pieces[k][1] or pieces[k][2] for k in ks)}
     return dense, on_legs
+
+
+HALF_HEIGHT_M = 0.03         # a top's two halves are this alike in height ...
+HALF_GAP_M = 0.5             # ... this near (a chair's shadow) ...
+HALF_LINE_M = 0.1            # ... and together hardly wider than the longer half is long
+
+
+def _halves(a: np.ndarray, b: np.ndarray, ha: float, hb: float) -> bool:
+    """Whether two wide table tops are one top's two halves, parted by a shadow."""
+    if abs(ha - hb) > HALF_HEIGHT_M:
+        return False
+    reach = max(_rectangle(a[:, :2])[1], _rectangle(b[:, :2])[1])     # the longer half
+    if _rectangle(np.vstack([a, b])[:, :2])[2] > reach + HALF_LINE_M:
+        return False
+    sa = a[:: max(1, len(a) // 200), :2]            # at most 200 of each, for the gap
+    sb = b[:: max(1, len(b) // 200), :2]
+    gap = float(np.sqrt(np.min(((sa[:, None, :] - sb[None, :, :]) ** 2).sum(axis=2))))
+    return gap <= HALF_GAP_M
 
 
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:

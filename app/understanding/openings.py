@@ -11,6 +11,7 @@ just behind the wall's face (a leaf in its frame), open when the space beyond sh
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -42,28 +43,38 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     assert pts is not None                      # the pipeline sets it before detectors
     zbuf = zbuffer(a)
     p = detector_params(cfg).openings
+    xy, z_all = np.ascontiguousarray(pts[:, :2]), pts[:, 2]
     for k, w in enumerate(a.walls):
-        d_all = pts[:, :2] @ w.normal + w.offset
-        near = np.abs(d_all) < 2.5
-        q = pts[near]
-        s, d, z = q[:, :2] @ w.direction, d_all[near], q[:, 2]
-        d = d - _face(s, d, z, p)               # measure from the face itself: the fitted line
-                                             # may lean toward a recessed door's leaf, and a
-                                             # real wall bends by a few centimetres
+        d_all = xy @ w.normal + w.offset
+        s_all = xy @ w.direction
+        abs_d = np.abs(d_all)
+        near = abs_d < 2.5                   # the returns a wall's openings are told from
+        # measure from the face itself: the fitted line may lean toward a recessed door's
+        # leaf, and a real wall bends by a few centimetres
+        on = abs_d < 0.12
+        face = _face_fit(s_all[on], d_all[on], z_all[on], p,
+                         float(np.min(s_all, where=near, initial=np.inf)),
+                         float(np.max(s_all, where=near, initial=-np.inf)))
         lo, hi = w.s0 - 1.0, w.s1 + 1.0      # an opening may reach past the seen ends
+        # the face lies within 12 cm of the line: the tests below, all within 1.3 metres of
+        # it, need only the returns within 1.45 metres (and 0.2 the face's own spread)
+        work = (abs_d < 1.45) & (s_all >= lo) & (s_all <= hi)
+        s, z = s_all[work], z_all[work]
+        d = d_all[work] - face(s)
+        fp = abs_d < 0.2
         nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
         col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
-        along = (s >= lo) & (s <= hi)
         # a (column, height) bin is wall when its returns lie, on average, on the wall's face
         # (a closed door's leaf stands a few centimetres behind it)
-        close = along & (np.abs(d) < 0.15)
+        close = np.abs(d) < 0.15
         zb = np.clip((z / 0.1).astype(int), 0, 29)
         key = col[close] * 30 + zb[close]
         n = np.bincount(key, minlength=nb * 30)
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
-        occ = ((n > 0) & (np.abs(mean_d) < _in_plane(d, p))).reshape(nb, 30)
+        in_plane = _in_plane(d_all[fp] - face(s_all[fp]), p)
+        occ = ((n > 0) & (np.abs(mean_d) < in_plane)).reshape(nb, 30)
         # a column filled top to bottom with returns off the face is an open leaf's edge
-        leafy = along & (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
+        leafy = (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
         off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
         filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
         seen = occ.any(axis=1) | filled
@@ -95,7 +106,11 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             centre = -w.offset * w.normal + (s0 + s1) / 2 * w.direction
             if float(np.hypot(*centre)) > p.max_range_m:
                 continue                     # too sparse that far to tell a door from a gap
-            state, confidence = _door_state(zbuf, w, s, d, z, s0, s1, crossing, p)
+            # the door's own returns and its jambs' (all _door_state looks at)
+            m = near & (s_all > s0 - 0.15) & (s_all < s1 + 0.15)
+            sm = s_all[m]
+            state, confidence = _door_state(zbuf, w, sm, d_all[m] - face(sm), z_all[m], s0, s1,
+                                            crossing, p)
             if state is None or (state == "unknown" and lintel[a0:a1].mean() < 0.5):
                 continue                     # a possible door needs wall seen above its gap
             extra: dict[str, Any] = {"state": state, "confidence": confidence}
@@ -127,8 +142,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             bridge[e0:e1] = (e1 - e0) * BIN_M <= p.window_bridge_m
         # where the things standing before the wall cast their shadows on it, seen from the
         # scanner: no window can be told there (a lamp's shade leaves a hole above it)
-        front = (d > 0.1) & (d < w.offset - 0.3)
-        shadow = _bins_of(_along_beams(w, pts[near][front], zbuf.height), lo, nb)
+        shadow: np.ndarray | None = None
         panes: list[list[float]] = []
         for a0, a1 in _runs(win_col | bridge):
             if win_col[a0:a1].mean() < 0.5:
@@ -146,8 +160,16 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             height = float(np.nanmedian(sill[a0:a1]))
             rows = slice(int(round(height * 10)), int(round((height + p.min_pane_m) * 10)))
             if not _framed(seen, a0, a1, zbuf, w, lo) or _through(zbuf, w, s0, s1, height + 0.1,
-                                                      height + p.min_pane_m) < 0.6 \
-                    or shadow[a0:a1, rows].mean() > p.window_shadow:
+                                                      height + p.min_pane_m) < 0.6:
+                continue
+            if shadow is None:
+                # the face lies within 12 cm of the line: what may stand 0.1 metres before it
+                m = near & (d_all > -0.02) & (d_all < w.offset - 0.18)
+                sm = s_all[m]
+                dm = d_all[m] - face(sm)
+                front = (dm > 0.1) & (dm < w.offset - 0.3)
+                shadow = _bins_of(_along_beams(w, pts[m][front], zbuf.height), lo, nb)
+            if shadow[a0:a1, rows].mean() > p.window_shadow:
                 continue
             panes.append([s0, s1, height])
         # one window seen in pieces (something in front hides a part) is one window
@@ -233,24 +255,35 @@ def _through(zbuf: ZBuffer, w: WallSegment, s0: float, s1: float, z0: float,
 
 def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams) -> np.ndarray:
     """Where the wall's face lies at each position ``s``, as a signed distance from its fitted
-    line. Real walls and real scanners bend a face by several centimetres, so it is followed
-    locally (``face_bin_m`` stretches, smoothed) from the returns above door height, where the
-    wall runs on over doors and most furniture, and a recessed leaf cannot pull it; where none
-    are seen, a fit of all the returns near the line (refit on those within ``FACE_FIT_M``)."""
-    near = np.abs(d) < 0.12
-    if near.sum() < 20:
-        return np.zeros_like(d)
-    dd = d[near]
-    base = float(np.mean(dd))                   # a level fit along the wall: the mean
-    keep = np.abs(dd - base) < FACE_FIT_M
+    line (see :func:`_face_fit`)."""
+    m = np.abs(d) < 0.12
+    return _face_fit(s[m], d[m], z[m], p, float(s.min()), float(s.max()))(s)
+
+
+def _face_fit(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams, s_min: float,
+              s_max: float) -> Callable[[np.ndarray], np.ndarray]:
+    """The wall's face, as a signed distance from its fitted line at any position along it,
+    from the returns ``s, d, z`` within 12 centimetres of the line (the positions of all
+    those near it run from ``s_min`` to ``s_max``). Real walls and real scanners bend a face
+    by several centimetres, so it is followed locally (``face_bin_m`` stretches, smoothed)
+    from the returns above door height, where the wall runs on over doors and most
+    furniture, and a recessed leaf cannot pull it; where none are seen, a fit of all the
+    returns near the line (refit on those within ``FACE_FIT_M``)."""
+    if len(d) < 20:
+        return np.zeros_like
+    base = float(np.mean(d))                    # a level fit along the wall: the mean
+    keep = np.abs(d - base) < FACE_FIT_M
     if keep.sum() >= 20:
-        base = float(np.mean(dd[keep]))
-    high = near & (z > p.lintel_m)
+        base = float(np.mean(d[keep]))
+
+    def level(at: np.ndarray) -> np.ndarray:
+        return np.full_like(at, base)
+
+    high = z > p.lintel_m
     if high.sum() < 20:
-        return np.full_like(d, base)
-    lo = float(s.min())
-    nb = int((float(s.max()) - lo) / p.face_bin_m) + 1
-    b = ((s[high] - lo) / p.face_bin_m).astype(int)
+        return level
+    nb = int((s_max - s_min) / p.face_bin_m) + 1
+    b = ((s[high] - s_min) / p.face_bin_m).astype(int)
     n = np.bincount(b, minlength=nb)
     mean = np.bincount(b, weights=d[high], minlength=nb) / np.maximum(n, 1)
     ok = np.abs(d[high] - mean[b]) < FACE_FIT_M              # trim once around the mean
@@ -258,11 +291,11 @@ def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams) -> np.n
     mean = np.bincount(b[ok], weights=d[high][ok], minlength=nb) / np.maximum(n, 1)
     good = n >= 5
     if good.sum() < 2:
-        return np.full_like(d, base)
-    centres = lo + (np.arange(nb) + 0.5) * p.face_bin_m
+        return level
+    centres = s_min + (np.arange(nb) + 0.5) * p.face_bin_m
     face = np.interp(centres, centres[good], mean[good])
     face = np.convolve(np.pad(face, 1, mode="edge"), np.ones(3) / 3, mode="valid")
-    return np.clip(np.interp(s, centres, face), -0.12, 0.12)
+    return lambda at: np.clip(np.interp(at, centres, face), -0.12, 0.12)
 
 
 def _in_plane(d: np.ndarray, p: OpeningParams) -> float:

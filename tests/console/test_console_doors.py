@@ -52,6 +52,9 @@ class Trip:
     true_door: bool = True
     reachable: bool | None = True
     stuck: bool = False
+    end: tuple[float, float] = (0.0, 0.0)
+    end_m: float | None = None
+    """At the end, metres from the true door's centre (None: not a true door)."""
 
 
 def _config():
@@ -126,6 +129,8 @@ def guide_to_doors(scene: Path, config=None) -> list[Trip]:
         trip.true_door = bool(near)
         trip.reachable = (None if not near else planner is not None and planner.plan(
             tuple(near[0]["center"])) is not None)
+        if near:
+            trip.end_m = round(math.dist(trip.end, walker.to_world(near[0]["center"])), 2)
         trips.append(trip)
     return trips
 
@@ -155,7 +160,7 @@ def _trip(scene: Path, config, door: str) -> Trip:
     walked = any(t == "walk" and f.get("distance") for t, f in events)
     trip = Trip(scene.stem, door, planned, arrived,
                 sum(1 for t, _ in events if t == "collision"), refused, moves, replans,
-                stuck=refused > 0 and not walked)
+                stuck=refused > 0 and not walked, end=s.surveyor.walker.position)
     s.close("done", wait_s=0)
     return trip
 
@@ -174,6 +179,7 @@ def summary(trips: list[Trip]) -> str:
     true = [t for t in trips if t.true_door]
     reach = [t for t in true if t.reachable]
     fails = [t for t in reach if not t.arrived]
+    ends = sorted(t.end_m for t in reach if t.arrived and t.end_m is not None)
     n = len(trips)
     return "\n".join([
         f"doors found {n}: {len(true)} true, {n - len(true)} where the scene has none "
@@ -184,7 +190,9 @@ def summary(trips: list[Trip]) -> str:
         f"{sum(not t.planned or not t.arrived for t in true if not t.reachable)})",
         f"reachable {len(reach)}: planned {sum(t.planned for t in reach)}, "
         f"arrived {sum(t.arrived for t in reach)}, not arrived {len(fails)} "
-        f"(stuck at the start, every step refused: {sum(t.stuck for t in fails)})",
+        f"(stuck at the start, every step refused: {sum(t.stuck for t in fails)}); "
+        f"arrived at the door's centre within "
+        f"{ends[len(ends) // 2] if ends else 0} m (median), {ends[-1] if ends else 0} m (most)",
         f"all walks: collisions {sum(t.collisions for t in trips)}, "
         f"refused steps {sum(t.refused for t in trips)}, "
         f"moves {sum(t.moves for t in trips)} "
@@ -205,6 +213,7 @@ if __name__ == "__main__":
             all_trips.append(t)
             print(f"{t.scene:20} {t.door:8} true={t.true_door} reachable={t.reachable} "
                   f"planned={t.planned} arrived={t.arrived} collisions={t.collisions} "
-                  f"refused={t.refused} stuck={t.stuck} moves={t.moves} replans={t.replans}",
+                  f"refused={t.refused} stuck={t.stuck} moves={t.moves} replans={t.replans} "
+                  f"end_m={t.end_m}",
                   flush=True)
     print(summary(all_trips))

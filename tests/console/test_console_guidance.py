@@ -100,3 +100,43 @@ def test_guidance_gives_up_when_every_way_out_is_unseen_floor(make_model):
     assert not any(t == "walk" and f.get("distance") for t, f in events)
     assert "No route found" in [f for t, f in events if t == "guidance"][-1]["text"]
     s.close("test done")
+
+
+def test_a_turn_on_the_spot_keeps_the_route_and_a_step_checks_it_again(make_model):
+    # the scan after a turn shows an obstacle across the way: no news while the user still
+    # stands where the route was planned; after a step it is news, and the way is planned
+    # again round it
+    from app.console.surveyors import ModelSurveyor
+    from app.console.walk import Walker
+    from app.sim.simulator import Simulator
+
+    free = make_model(hazards=False)
+    free["objects"] = []
+    blocked = make_model(hazards=False)
+    blocked["objects"] = []
+    rows = [list("." * 50) for _ in range(45)]
+    for r in range(45):
+        for c in range(50):
+            x, y = -2.0 + (c + 0.5) * 0.1, -2.5 + (r + 0.5) * 0.1
+            if 1.0 <= x <= 1.3 and -1.6 <= y <= 0.3:
+                rows[r][c] = "#"
+    blocked["grid"] = {**blocked["grid"], "rows": ["".join(r) for r in rows]}
+    cfg = load_config(None, {"speech": {"backend": "none"}})
+    walker = Walker(Simulator.from_scene_file("scenes/seminar_room.yaml", cfg))
+    events: list = []
+    s = build_session(cfg, surveyor=ModelSurveyor([free, blocked], walker=walker),
+                      on_event=lambda t, **f: events.append((t, f)), printer=lambda _l: None,
+                      mode="screen-reader")
+    s.start()
+    door = next(d for d in s.model["doors"] if d["id"] == "door-1")
+    while s.current is None or s.current.get("id") != door["id"]:
+        s.handle_key("d")
+    s.handle_key("g")
+    assert s.guide.current is not None
+    s.walk(turn=-15)                  # the scan now shows the obstacle
+    guided = [f for t, f in events if t == "guidance"]
+    assert not any(f.get("replanned") for f in guided), guided
+    s.walk(forward=0.5)               # a step: the obstacle on the way is news
+    guided = [f for t, f in events if t == "guidance"]
+    assert guided[-1].get("replanned") and guided[-1]["text"].startswith("Blocked"), guided
+    s.close("test done")

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import io
 import os
+import queue
 import sys
 import threading
 
+from app.console.core import run_keys
 from app.console.lines import LineConsole, PromptLine, cells, prompted_stdout
 from app.console.session import build_session
 from app.console.surveyors import ModelSurveyor
@@ -80,3 +82,47 @@ def test_the_console_draws_its_prompt_once_a_key_never_once_a_line(console_confi
     assert len(rows) > 45 and screen.count("guidedog> ") == 3  # after the start, h and ?
     assert "\x1b" not in screen
     session.close("test", wait_s=1.0)
+
+
+class HeldSurveyor(ModelSurveyor):
+    """A surveyor whose first scan lasts until the test lets it go."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.entered = threading.Event()
+        self.release = threading.Event()
+
+    def survey(self, seed, progress=None):
+        self.entered.set()
+        assert self.release.wait(30)
+        return super().survey(seed, progress)
+
+
+def test_a_key_during_the_first_scan_is_answered_at_once_and_done_after_it(console_config,
+                                                                           make_model,
+                                                                           wait_for):
+    printed: list[str] = []
+    surveyor = HeldSurveyor([make_model()], "room")
+    record = RecordBackend()
+    session = build_session(console_config, surveyor=surveyor, backend=record,
+                            printer=printed.append)
+    keys: queue.Queue[str | None] = queue.Queue()
+    worker = threading.Thread(target=run_keys, args=(session, keys, True), daemon=True)
+    worker.start()
+    assert surveyor.entered.wait(30)
+    keys.put("h")
+    keys.put("h")
+    # answered while the scan still runs: information speech cut, "Scanning" said, once
+    wait_for(lambda: printed.count("Scanning") == 2, what="the acknowledgement")
+    assert not any(line.endswith("of 2") for line in printed)
+    surveyor.release.set()
+    wait_for(lambda: printed and printed[-1].endswith("2 of 2"), what="both keys done")
+    ready = next(i for i, line in enumerate(printed) if line.startswith("Ready"))
+    assert [line for line in printed[ready + 1:] if line.endswith("of 2")] == [
+        printed[-2], printed[-1]]                     # done in order, after the start
+    assert printed[-2].endswith("1 of 2")
+    keys.put(None)
+    worker.join(30)
+    said = [r.text for r in record.records]
+    assert said.count("Scanning") >= 1
+    session.close("test", wait_s=0)

@@ -273,3 +273,33 @@ def test_a_column_to_the_ceiling_is_a_pole_a_narrow_body_a_person(p):
     assert ob.classify(body, p=p)[0] == "person"
     # as high, but as wide as a cupboard: no person
     assert ob.classify(replace(body, length=0.65, width=0.45), p=p)[0] != "person"
+
+
+def test_a_top_parted_by_a_shadow_is_one_table_two_tables_stay_two(p):
+    left, right = _slab(2.0, 2.6, -0.4, 0.4, 0.74), _slab(2.85, 3.4, -0.4, 0.4, 0.74)
+    labels, obj = _labelled([left, right])
+    joined, _ = ob._join_tables(labels, 2, obj, p)
+    assert len(set(joined[labels])) == 1
+    far = _slab(3.6, 4.2, -0.4, 0.4, 0.74)              # a metre away: another table
+    labels, obj = _labelled([left, far])
+    joined, _ = ob._join_tables(labels, 2, obj, p)
+    assert len(set(joined[labels])) == 2
+
+
+def test_a_pole_beyond_the_map_is_found(config):
+    """The floor map reaches 10 metres; objects are looked for out to range_m (30)."""
+    import json
+
+    from app.sim.scene import parse_scene
+    from app.sim.simulator import Simulator
+    from app.understanding import understand
+
+    doc = {"scanner": {"position": [1.0, 3.0], "height": 1.0},
+           "room": {"outline": [[0, 0], [18, 0], [18, 6], [0, 6]], "height": 3.0},
+           "objects": [{"class": "pole", "position": [15.0, 3.5], "size": [0.1, 0.1, 2.5]}]}
+    sim = Simulator(parse_scene(json.loads(json.dumps(doc)), "far pole"), config.scanner)
+    model = understand(sim.scan(seed=0).points, config.analysis,
+                       source={"kind": "scene", "name": "far pole"}).model
+    far = [o for o in model["objects"] if o["distance"] > config.analysis.grid_radius_m]
+    assert len(far) == 1 and far[0]["class"] == "pole", model["objects"]
+    assert abs(far[0]["center"][0] - 14.0) < 0.3 and abs(far[0]["center"][1] - 0.5) < 0.3

@@ -1,0 +1,139 @@
+"""The floor of any sensor: found from its returns whatever their density, never a table top, a
+platform ahead or a sliver of a lidar's rings; none claimed where no ray reaches it."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from app.analysis import pipeline
+from app.analysis.floor import band_radius, near_radius, search_floor, up_hint
+from app.analysis.planes import detect_planes
+from app.config import load_config
+from app.sim.generate import generated_scene
+from app.sim.profiles import get_profile
+from app.sim.simulator import Simulator, pose_matrix
+
+
+@functools.cache
+def _simulated(profile: str, seed: int):
+    """A development scene (generator seed) seen by a profile: the analysis, the true sensor
+    height and the true floor normal (sensor frame)."""
+    cfg = load_config()
+    sim = Simulator(generated_scene(seed), cfg.scanner, profile=get_profile(profile))
+    cloud = sim.scan(seed=cfg.analysis.seed)
+    rot, _ = pose_matrix(sim.pose)
+    a = pipeline.analyze(cloud.points, cfg.analysis, source={"kind": "scene", "name": "t"})
+    return a, sim.pose.height, rot.T @ np.array([0.0, 0.0, 1.0])
+
+
+@pytest.mark.parametrize(("profile", "seed", "what"), [
+    ("lidar16", 22, "a plaza: sparse rings on the ground, cut into slivers by plain RANSAC"),
+    ("lidar16", 24, "a pavement with people: the slivers of the rings lie above the ground"),
+    ("lidar16", 2, "a furnished room: a table top holds more returns than the floor"),
+    ("lidar16", 10, "a room 5 degrees off level: the floor's few returns near the walls"),
+    ("depth-camera", 6, "a camera 15 degrees off level before a raised platform"),
+])
+def test_the_floor_of_a_sensor_is_found_at_its_height(profile, seed, what):
+    a, height, normal = _simulated(profile, seed)
+    assert a.floor is not None, what
+    assert a.floor.offset == pytest.approx(height, abs=0.05), what
+    assert np.degrees(np.arccos(min(1.0, float(a.floor.normal @ normal)))) < 3.0, what
+
+
+@pytest.mark.parametrize("seed", [16, 29])
+def test_no_floor_is_claimed_where_no_ray_reaches_it(seed):
+    """A 16-beam lidar 1.7 m up in a small room: its lowest ring meets the walls, not the
+    floor, so no floor is found (rather than one made of the rings on the walls)."""
+    a, _, _ = _simulated("lidar16", seed)
+    assert a.floor is None
+
+
+def _room(floor_band: tuple[float, float], extra: np.ndarray) -> np.ndarray:
+    """A 8 x 8 m room 1.7 m below to 1 m above the sensor, its floor seen only at distances
+    within ``floor_band`` (a lidar's ring), plus ``extra`` returns."""
+    rng = np.random.default_rng(3)
+    n = 6000
+    s = rng.uniform(-4.0, 4.0, n)
+    z = rng.uniform(-1.7, 1.0, n)
+    side = rng.integers(0, 4, n)
+    walls = np.stack([np.where(side == 0, 4.0, np.where(side == 1, -4.0, s)),
+                      np.where(side == 2, 4.0, np.where(side == 3, -4.0, s)), z], axis=1)
+    r = rng.uniform(*floor_band, 500)
+    az = rng.uniform(0.0, 2 * np.pi, 500)
+    floor = np.stack([r * np.cos(az), r * np.sin(az), np.full(500, -1.7)], axis=1)
+    pts = np.concatenate([walls, floor, extra])
+    return pts + rng.normal(0.0, 0.005, pts.shape)
+
+
+def _disc(centre: tuple[float, float], radius: float, z: float, n: int) -> np.ndarray:
+    rng = np.random.default_rng(5)
+    r = radius * np.sqrt(rng.uniform(0, 1, n))
+    az = rng.uniform(0.0, 2 * np.pi, n)
+    return np.stack([centre[0] + r * np.cos(az), centre[1] + r * np.sin(az), np.full(n, z)],
+                    axis=1)
+
+
+def test_a_table_top_is_no_floor_when_the_walls_go_on_below_it(config):
+    """A large table top holds more returns than the floor, but the walls reach 0.8 m below
+    it: walls stand on the floor, so the floor is the lower surface."""
+    pts = _room((3.0, 3.8), _disc((1.5, 0.0), 1.0, -0.9, 800))
+    a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "table"})
+    assert a.floor is not None
+    assert a.floor.offset == pytest.approx(1.7, abs=0.02)
+
+
+def test_the_floor_is_where_the_lowest_rays_meet_it_not_a_larger_platform_ahead(config):
+    """A camera's narrow view 1.3 m up: the floor from where its lowest rays meet it (0.95 m)
+    to 1.6 m, then a platform 20 cm higher with twice the returns: the user stands on the
+    floor, and the platform is a step up ahead."""
+    rng = np.random.default_rng(2)
+    x = rng.uniform(0.95, 1.6, 3000)
+    y = rng.uniform(-0.5, 0.5, 3000) * x
+    floor = np.stack([x, y, np.full(3000, -1.3)], axis=1)
+    x = rng.uniform(1.6, 4.0, 6000)
+    y = rng.uniform(-0.5, 0.5, 6000) * x
+    platform = np.stack([x, y, np.full(6000, -1.1)], axis=1)
+    pts = np.concatenate([floor, platform]) + rng.normal(0.0, 0.003, (9000, 3))
+    a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "platform"})
+    assert a.floor is not None
+    assert a.floor.offset == pytest.approx(1.3, abs=0.02)
+
+
+def test_the_search_is_deterministic_and_leaves_a_found_floor_alone(config):
+    cfg = config.analysis
+    pts = _room((3.0, 3.8), np.zeros((0, 3)))
+    down, _ = pipeline.downsample(pts, cfg)
+    planes = detect_planes(down, cfg, cfg.seed)
+    up = up_hint(planes, cfg, None)
+    a = search_floor(down, planes, up, 30.0, cfg)
+    b = search_floor(down, planes, up, 30.0, cfg)
+    assert [(round(float(p.offset), 6), len(p.inliers)) for p in a] == \
+        [(round(float(p.offset), 6), len(p.inliers)) for p in b]
+    # a room whose floor RANSAC found, nothing below it: the planes are kept as they are
+    floor = _disc((0.0, 0.0), 3.5, -1.7, 20000)
+    down, _ = pipeline.downsample(np.concatenate([pts, floor]), cfg)
+    planes = detect_planes(down, cfg, cfg.seed)
+    assert search_floor(down, planes, up, 30.0, cfg) is planes
+
+
+def test_the_lowest_rays_band_lies_within_the_near_radius():
+    for height, lowest in ((1.7, 15.0), (1.3, 54.0), (0.75, 90.0)):
+        assert 0.0 < band_radius(height, lowest) <= near_radius(height, lowest)
+    # a camera 1.3 m up looking 54 degrees down at most: its lowest rays meet the floor
+    # from 0.95 m, and the band of the lowest five degrees reaches 1.13 m
+    assert band_radius(1.3, 54.0) == pytest.approx(1.3 / np.tan(np.radians(49.0)))
+
+
+def test_the_lowest_ray_is_measured_once_per_analysis(config, monkeypatch):
+    from app.analysis import floor as floor_module
+
+    calls = []
+    real = floor_module.lowest_ray_deg
+    monkeypatch.setattr(pipeline, "lowest_ray_deg", lambda *a: calls.append(1) or real(*a))
+    monkeypatch.setattr(floor_module, "lowest_ray_deg", lambda *a: calls.append(1) or real(*a))
+    pts = _room((1.0, 3.8), np.zeros((0, 3)))
+    assert pipeline.analyze(pts, config.analysis, source={"kind": "file"}).floor is not None
+    assert len(calls) == 1
