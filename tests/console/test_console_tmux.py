@@ -138,32 +138,26 @@ def screen_figures(data: bytes) -> dict[str, int]:
             "lines": sum(1 for row in rows if row.strip())}
 
 
-def test_screen_reader_mode_is_plain_lines_only(tmp_path: Path):
-    keys = ["w", "Enter", "e", "w", "a", "Escape", "h", "h", "h", "?", "q"]
-    data, screen = raw_session("screen-reader", keys, tmp_path)
-    figures = screen_figures(data)
-    assert figures["cursor_queries"] == 0, figures
-    assert figures["escapes"] == 0, figures
-    assert figures["blank_lines"] == 0, figures
-    assert figures["prompts"] == 0, figures
-    lines = [line for line in data.decode().replace("\r", "").split("\n") if line.strip()]
-    assert lines[0] == "Simulated scene: seminar room" and lines[-1] == "Goodbye"
-    assert "Filter wa: " in "\n".join(lines) and "Left the elements list" in lines
-    assert "q: quit" in lines and "w" not in lines  # no key echoed raw
+KEYS_PRESSED = ["w", "Enter", "e", "w", "a", "Escape", "h", "h", "h", "?", "q"]
 
 
-def test_self_voicing_mode_prints_lines_above_a_prompt_drawn_once_a_key(tmp_path: Path):
-    keys = ["w", "Enter", "e", "w", "a", "Escape", "h", "h", "h", "?", "q"]
-    data, screen = raw_session("self-voicing", keys, tmp_path)
+@pytest.mark.parametrize("mode", ["screen-reader", "self-voicing"])
+def test_plain_lines_without_queries_escapes_or_blank_padding(tmp_path: Path, mode: str):
+    data, screen = raw_session(mode, KEYS_PRESSED, tmp_path)
     figures = screen_figures(data)
-    assert figures["cursor_queries"] == 0, figures
-    assert figures["escapes"] == 0, figures
-    assert figures["blank_lines"] == 0, figures
-    # the help alone is 44 lines: a prompt redrawn per line would be drawn far more often
-    assert 1 <= figures["prompts"] <= len(keys) + 1, figures
+    assert (figures["cursor_queries"], figures["escapes"], figures["blank_lines"]) == (
+        0, 0, 0), figures
+    if mode == "screen-reader":
+        assert figures["prompts"] == 0, figures
+    else:
+        # a prompt after the start and after each key but q, never one a line (the help
+        # alone is more than 40 lines)
+        assert 1 <= figures["prompts"] <= len(KEYS_PRESSED), figures
     assert figures["lines"] > 60, figures
-    screen_lines = [line.rstrip() for line in screen.splitlines() if line.strip()]
-    assert "Filter wa: 4 items" in screen_lines and "q: quit" in screen_lines
-    assert screen_lines[-1] == "Goodbye"   # no prompt left after the last message
+    lines = [line.rstrip() for line in screen.splitlines() if line.strip()]
+    assert lines[0] == "Simulated scene: seminar room" and lines[-1] == "Goodbye"
+    assert any(line.startswith("Filter wa: ") for line in lines)
+    assert "Left the elements list" in lines and "q: quit" in lines
+    assert "w" not in lines  # no key echoed raw
     assert not any(line.startswith("guidedog>") and line != "guidedog>"
-                   for line in screen_lines), "a message written after a prompt, not over it"
+                   for line in lines), "a message written after a prompt, not over it"
