@@ -73,16 +73,24 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
         in_plane = _in_plane(d_all[fp] - face(s_all[fp]), p)
         occ = ((n > 0) & (np.abs(mean_d) < in_plane)).reshape(nb, 30)
-        # a column filled top to bottom with returns off the face is an open leaf's edge
-        leafy = (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
-        off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
-        filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
+        # a column filled top to bottom with returns off the face is an open leaf's edge:
+        # before the wall, or beyond it where something before the wall hides the opening's
+        # foot (beyond it with nothing in front, the leaf is seen through its open door)
+        ahead = (d > 0.08) & (d < 1.3)
+        beyond = (d < -0.08) & (d > -1.3)
+        cells = col * 30 + zb
+        in_front = np.bincount(cells[ahead], minlength=nb * 30).reshape(nb, 30)[:, 1:19] > 0
+        behind_it = np.bincount(cells[beyond], minlength=nb * 30).reshape(nb, 30)[:, 1:19] > 0
+        foot_hidden = in_front[:, :8].sum(axis=1) >= 4
+        filled = ((in_front | behind_it).sum(axis=1) >= 16) \
+            & ((in_front.sum(axis=1) >= 16) | foot_hidden | ~behind_it.any(axis=1))
         seen = occ.any(axis=1) | filled
         # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall
         # seen again lower down tops a shadow, not a door
         gap_rows = slice(2, int(round(p.door_gap_top_m * 10)))
-        door_col = (occ[:, gap_rows].sum(axis=1) <= 2) & ~filled
+        top_rows = slice(gap_rows.stop - 2, gap_rows.stop)     # the gap's top: no strays
+        door_col = (occ[:, gap_rows].sum(axis=1) <= 2) & ~occ[:, top_rows].any(axis=1) & ~filled
         # a closed leaf stands a few centimetres behind the face: on a noisy face the relaxed
         # tolerance may take it for wall, so columns mostly recessed are door columns too
         behind = ((n > 0) & (mean_d < -p.in_plane_m) & (mean_d > -0.15)).reshape(nb, 30)
@@ -130,9 +138,16 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # windows: wall below a sill, then nothing for at least min_pane_m; far away the
         # beams fall between some columns, so a column takes in its neighbours' wall
         occ_s = _spread(occ)
-        sill = _sills(occ_s, p)
-        door_s = (occ_s[:, gap_rows].sum(axis=1) <= 2) & ~filled
-        win_col = occ_s[:, 1:9].any(axis=1) & ~door_s & ~door_col & ~np.isnan(sill)
+        # below a metre and a half, what stands right before the wall (a sideboard, a
+        # radiator) hides the wall under a sill as well as shows it
+        fr = (d > 0.05) & (d < 0.6)
+        before = np.bincount(col[fr] * 30 + zb[fr], minlength=nb * 30).reshape(nb, 30) > 0
+        solid = occ_s.copy()
+        solid[:, :15] |= _spread(before)[:, :15]
+        sill = _sills(solid, p)
+        door_s = (occ_s[:, gap_rows].sum(axis=1) <= 2) & ~occ_s[:, top_rows].any(axis=1) \
+            & ~filled
+        win_col = solid[:, 1:9].any(axis=1) & ~door_s & ~door_col & ~np.isnan(sill)
         # an empty stretch no wider than window_bridge_m between window columns (beams that
         # fell between them) does not end the window; a wider one (something in front hides
         # the wall there) does
@@ -151,16 +166,14 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 a0 += 1
             while a1 > a0 and not win_col[a1 - 1]:
                 a1 -= 1
-            width = (a1 - a0) * BIN_M
-            if not p.window_width_min_m <= width <= p.window_width_max_m:
+            if a1 - a0 < 2:
                 continue
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
             if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
                 continue
             height = float(np.nanmedian(sill[a0:a1]))
             rows = slice(int(round(height * 10)), int(round((height + p.min_pane_m) * 10)))
-            if not _framed(seen, a0, a1, zbuf, w, lo) or _through(zbuf, w, s0, s1, height + 0.1,
-                                                      height + p.min_pane_m) < 0.6:
+            if _through(zbuf, w, s0, s1, height + 0.1, height + p.min_pane_m) < 0.6:
                 continue
             if shadow is None:
                 # the face lies within 12 cm of the line: what may stand 0.1 metres before it
@@ -171,19 +184,22 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 shadow = _bins_of(_along_beams(w, pts[m][front], zbuf.height), lo, nb)
             if shadow[a0:a1, rows].mean() > p.window_shadow:
                 continue
-            panes.append([s0, s1, height])
-        # one window seen in pieces (something in front hides a part) is one window
+            panes.append([a0, a1, height])
+        # one window seen in pieces (something in front hides a part, far away the columns
+        # are sparse) is one window; then it must be a window's width, with wall beside it
         panes.sort()
         merged: list[list[float]] = []
         for pane in panes:
-            if merged and pane[0] - merged[-1][1] < 0.45 \
+            if merged and (pane[0] - merged[-1][1]) * BIN_M < 0.45 \
                     and abs(pane[2] - merged[-1][2]) < 0.15:
                 merged[-1][1] = max(merged[-1][1], pane[1])
             else:
                 merged.append(list(pane))
-        for s0, s1, height in merged:
-            if s1 - s0 <= p.window_width_max_m:
-                windows.append(_item(w, (s0 + s1) / 2, s1 - s0, wall_id,
+        for a0, a1, height in merged:
+            width = (a1 - a0) * BIN_M
+            if p.window_width_min_m <= width <= p.window_width_max_m \
+                    and _framed(seen, int(a0), int(a1), zbuf, w, lo):
+                windows.append(_item(w, lo + (a0 + a1) / 2 * BIN_M, width, wall_id,
                                      sill_height=round(height, 2)))
     for kind, items in (("door", doors), ("window", windows)):
         items.sort(key=lambda it: it["distance"])

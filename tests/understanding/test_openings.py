@@ -89,3 +89,24 @@ def test_what_stands_before_a_wall_shadows_it_farther_along_the_beams():
     shade = np.array([[1.5, -0.5, 1.5]])
     (sz,) = openings._along_beams(w, shade, 0.75)
     assert np.allclose(sz, [1.0, 2.25])             # twice as far: s = 1, z = 0.75 + 2 * 0.75
+
+
+WINDOW = {"type": "window", "wall": 1, "at": 3.0, "width": 1.6, "sill": 0.8, "top": 1.6}
+
+
+def test_a_window_over_a_sideboard_is_a_window():
+    # the wall under the sill hidden by a sideboard against it, a little higher than the
+    # sill: the pane above it still shows
+    sideboard = {"class": "cupboard", "position": [6.75, 3.0], "size": [1.6, 0.45, 0.9],
+                 "yaw": 90}
+    windows = model_of(openings=[WINDOW], objects=[sideboard])["windows"]
+    assert len(windows) == 1 and np.hypot(windows[0]["center"][0] - 6.0,
+                                          windows[0]["center"][1]) < 0.5
+    assert model_of(objects=[sideboard])["windows"] == []
+
+
+def test_a_door_open_away_with_its_leaf_seen_through_it_is_open():
+    door = {**DOOR, "angle": 30.0}                  # swung out, the leaf beyond the wall
+    doors = model_of(openings=[door])["doors"]
+    assert len(doors) == 1 and doors[0]["state"] == "open"
+    assert np.hypot(doors[0]["center"][0] - 6.0, doors[0]["center"][1]) < 0.3
