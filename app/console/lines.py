@@ -228,7 +228,7 @@ class LineConsole:
         stdin: where keys come from (default: the process's standard input).
         start: run ``session.start()`` first (source, first scan).
         prompt: keep the session's prompt on the last line (self-voicing and speech-only
-            mode); False: messages only (screen-reader mode).
+            mode) when the output is a terminal; False: messages only (screen-reader mode).
         out: where the prompt is drawn (default: ``sys.stdout``, which then goes through the
             prompt while the console runs, so printed messages land above it).
     """
@@ -240,6 +240,8 @@ class LineConsole:
         self._start = start
         self._keys: queue.Queue[str | None] = queue.Queue()
         self.exit_reason = "quit"
+        if prompt and out is None and not sys.stdout.isatty():
+            prompt = False   # output to a file or a pipe: the messages only, never a prompt
         self._patch = prompt and out is None
         self.prompt_line = PromptLine(out or sys.stdout) if prompt else None
         self._turn = threading.Lock()

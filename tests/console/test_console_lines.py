@@ -126,3 +126,12 @@ def test_a_key_during_the_first_scan_is_answered_at_once_and_done_after_it(conso
     said = [r.text for r in record.records]
     assert said.count("Scanning") >= 1
     session.close("test", wait_s=0)
+
+
+def test_no_prompt_is_drawn_into_a_file_or_a_pipe(console_config, make_model, monkeypatch):
+    session = build_session(console_config, surveyor=ModelSurveyor([make_model()], "room"),
+                            backend=RecordBackend(), printer=lambda text: None)
+    monkeypatch.setattr(sys, "stdout", io.StringIO())   # not a terminal
+    assert LineConsole(session, prompt=True).prompt_line is None
+    assert LineConsole(session, prompt=True, out=io.StringIO()).prompt_line is not None
+    session.close("test", wait_s=0)
