@@ -501,38 +501,51 @@ OVERHEAD_MIN = 100
 FAR_GROUND_M = 8.0        # ground seen beyond this ...
 FAR_GROUND_SHARE = 0.5    # ... in this share of the directions around is open ground
 FULL_VIEW_DEG = 75.0      # a sensor whose lowest rays look this far down sees all round
+ENCLOSED_HEIGHT_M = 0.5   # returns this high above the floor ...
+ENCLOSED_M = 15.0         # ... and nearer than this ...
+ENCLOSED_SHARE = 0.9      # ... in this share of the directions around: walls all round
 
 
 def setting(points: np.ndarray, floor: Floor, ceiling: bool,
             lowest: float | None = None) -> str:
     """Indoors, outdoors or unknown, from evidence.
 
-    Indoors: a ceiling plane, or returns overhead (a roof RANSAC did not fit as one plane).
-    Outdoors: no ceiling and nothing overhead, and either open ground (the floor's level seen
-    beyond FAR_GROUND_M in most directions around) or a sensor that sees all round (its lowest
-    rays look almost straight down, so its highest would have seen a roof). Otherwise unknown:
-    a narrow view (a depth camera) cannot tell, and nothing then claims outdoors.
+    Indoors: a ceiling plane, returns overhead (a roof RANSAC did not fit as one plane), or
+    returns ENCLOSED_HEIGHT_M above the floor within ENCLOSED_M in nearly every direction
+    around (the walls of a room seen by a lidar whose highest beams look only 2 to 15 degrees
+    up). Outdoors: no ceiling, nothing overhead, not enclosed, and either open ground (the
+    floor's level seen beyond FAR_GROUND_M in most directions around) or a sensor that sees
+    all round (its lowest rays look almost straight down, so its highest would have seen a
+    roof). Otherwise unknown: a narrow view (a depth camera) cannot tell, and nothing then
+    claims outdoors.
     """
     if ceiling:
         return "indoors"
     if len(points) == 0:
         return "unknown"
     up = floor.normal
-    rng = np.linalg.norm(points, axis=1)
+    rng = np.sqrt(np.einsum("ij,ij->i", points, points))
     height = points @ up
-    el = np.degrees(np.arcsin(np.clip(height / np.maximum(rng, 1e-9), -1.0, 1.0)))
-    overhead = int((el > OVERHEAD_DEG).sum())
+    overhead = int(np.count_nonzero(height > np.sin(np.deg2rad(OVERHEAD_DEG)) * rng))
     if overhead >= max(OVERHEAD_MIN, OVERHEAD_SHARE * len(points)):
         return "indoors"
+    x, y = _level_axes(up)
+
+    def directions(sel: np.ndarray, beyond: float, within: float) -> int:
+        """In how many 10-degree directions about the foot the returns ``sel`` lie between
+        ``beyond`` and ``within`` of it."""
+        flat = points[sel] - np.outer(height[sel], up)
+        d2 = np.einsum("ij,ij->i", flat, flat)
+        flat = flat[(d2 > beyond**2) & (d2 < within**2)]
+        az = np.degrees(np.arctan2(flat @ y, flat @ x)) % 360.0
+        return len(np.unique((az // 10).astype(int)))
+
+    if directions(height + floor.offset > ENCLOSED_HEIGHT_M, 0.0, ENCLOSED_M) \
+            >= ENCLOSED_SHARE * 36:
+        return "indoors"
     ground = np.abs(height + floor.offset) < 0.15
-    flat = points[ground] - np.outer(height[ground], up)
-    far = np.einsum("ij,ij->i", flat, flat) > FAR_GROUND_M**2
-    if far.any():
-        x, y = _level_axes(up)
-        az = np.degrees(np.arctan2(flat[far] @ y, flat[far] @ x)) % 360.0
-        sectors = np.unique((az // 10).astype(int))
-        if len(sectors) >= FAR_GROUND_SHARE * 36:
-            return "outdoors"
+    if directions(ground, FAR_GROUND_M, np.inf) >= FAR_GROUND_SHARE * 36:
+        return "outdoors"
     if lowest is None:
         lowest = lowest_ray_deg(points, up)
     if overhead == 0 and lowest >= FULL_VIEW_DEG:

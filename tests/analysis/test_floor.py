@@ -137,3 +137,16 @@ def test_the_lowest_ray_is_measured_once_per_analysis(config, monkeypatch):
     pts = _room((1.0, 3.8), np.zeros((0, 3)))
     assert pipeline.analyze(pts, config.analysis, source={"kind": "file"}).floor is not None
     assert len(calls) == 1
+
+
+@pytest.mark.parametrize(("profile", "seed", "where"), [
+    ("lidar16", 19, "indoors"),       # no ceiling plane: the walls all round tell
+    ("lidar64", 0, "indoors"),        # its highest beam looks 2 degrees up: the walls tell
+    ("lidar16", 22, "outdoors"),      # the ground seen far off all round, nothing above it
+    ("depth-camera", 3, "unknown"),   # a narrow view of a plaza cannot tell
+    ("depth-camera", 2, "unknown"),   # ... nor of a room whose ceiling it does not see
+])
+def test_indoors_or_outdoors_from_the_evidence_each_sensor_has(profile, seed, where):
+    a, _, _ = _simulated(profile, seed)
+    assert a.floor is not None
+    assert a.context["setting"] == where
