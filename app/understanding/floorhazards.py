@@ -40,7 +40,10 @@ def _medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np
     med = np.full(size, np.nan)
     if len(flat) == 0:
         return med, n
-    order = np.lexsort((h, flat))
+    # the values sorted within each cell: a quick sort of the values, then a stable one of
+    # the cells (as a lexical sort orders them, but faster)
+    order = np.argsort(h)
+    order = order[np.argsort(flat[order], kind="stable")]
     f, v = flat[order], h[order]
     starts = np.flatnonzero(np.r_[True, f[1:] != f[:-1]])
     counts = np.diff(np.r_[starts, len(f)])

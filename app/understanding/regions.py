@@ -132,9 +132,10 @@ class ZBuffer:
         np.minimum.at(self.near, key, rng)
 
     def _sph(self, rel: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        rng = np.linalg.norm(rel, axis=1)
-        az = np.degrees(np.arctan2(rel[:, 1], rel[:, 0])) % 360.0
-        el = np.degrees(np.arcsin(np.clip(rel[:, 2] / np.maximum(rng, 1e-9), -1, 1))) + 90.0
+        x, y, z = np.ascontiguousarray(rel.T)      # contiguous columns: faster, same values
+        rng = np.sqrt(x * x + y * y + z * z)
+        az = np.degrees(np.arctan2(y, x)) % 360.0
+        el = np.degrees(np.arcsin(np.clip(z / np.maximum(rng, 1e-9), -1, 1))) + 90.0
         return az, el, rng
 
     def _key(self, az: np.ndarray, el: np.ndarray) -> np.ndarray:
