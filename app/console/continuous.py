@@ -176,10 +176,10 @@ class Continuous:
             changes = self.map.update(survey.model, pose)
             self._scanned_at = pose
             self.update_times.append(self._clock())
-            s.emit("scan_done", points=survey.points, duration_ms=round(survey.duration_ms, 1),
-                   model=f"scan-{s.scans}")
             s.model = self._view(self.pose())
             s._keep_selection()
+            s.emit("scan_done", points=survey.points, duration_ms=round(survey.duration_ms, 1),
+                   model=f"scan-{s.scans}")
             self._say_changes(changes)
             s._check_floor(True)
             s._remember()

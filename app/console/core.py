@@ -466,19 +466,30 @@ class SessionCore:
             if survey is None:
                 return False
             self.scans += 1
-            model = survey.model if self.fuse is None else self.fuse(survey.model)
+            self.use_model(survey.model if self.fuse is None else self.fuse(survey.model))
             self.emit("scan_done", points=survey.points,
                       duration_ms=round(survey.duration_ms, 1), model=f"scan-{self.scans}")
-            self.take_model(model, after_walk=after_walk)
+            self.say_scan(after_walk=after_walk)
             return True
 
-    def take_model(self, model: dict[str, Any], *, after_walk: bool) -> None:
-        """Make ``model`` the one browsed (the selection kept) and say what it shows: after a
-        walk the warnings of what is on the way, else the hazards and the summary."""
+    def use_model(self, model: dict[str, Any]) -> None:
+        """Make ``model`` the one browsed, the selection kept."""
         with self._lock:
             self.model = model
             self.modal = None
             self._keep_selection()
+
+    def take_model(self, model: dict[str, Any], *, after_walk: bool) -> None:
+        """:meth:`use_model`, then :meth:`say_scan`."""
+        with self._lock:
+            self.use_model(model)
+            self.say_scan(after_walk=after_walk)
+
+    def say_scan(self, *, after_walk: bool) -> None:
+        """Say what the model shows: after a walk the warnings of what is on the way, else
+        the hazards and the summary; then the floor check."""
+        with self._lock:
+            assert self.model is not None
             hazards = browse.items_of(self.model, "hazard")
             if after_walk:
                 self._say_alerts(self.tracker.step(hazards, self.to_world, self.to_user))
