@@ -228,7 +228,8 @@ def run(config: Config, args: argparse.Namespace) -> int:
     if continuous is not None:
         c = continuous
         print(f"Continuous mode, {c['steps']} steps in {c['walk_s']:g} seconds: "
-              f"{c['updates_per_second']} fused scans a second (target at least 1), a "
+              f"{c['updates_per_second']} fused scans a second (target at least 1; "
+              f"{c['process_ms_per_update']} milliseconds of processor time each), a "
               f"background scan and its analysis median {c['scan_median_ms']} milliseconds "
               f"({c['scan_process_median_ms']} of the worker's processor time), a step "
               f"answered from the fused map median {c['step_answer_median_ms']} milliseconds "

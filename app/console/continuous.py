@@ -238,6 +238,8 @@ def measure_walk(config: Config, source: str, steps: int = 8,
 
     Returns:
         ``updates_per_second`` (fused scans a second of wall clock over the walk),
+        ``process_ms_per_update`` (the process's processor time over the walk, all its
+        threads, per fused scan: what one update costs, whatever else loads the machine),
         ``scan_median_ms`` and ``scan_process_median_ms`` (one background scan and its
         analysis: wall clock, the worker's processor time), ``step_answer_median_ms`` (a
         step answered from the fused map) and ``scan_step_median_ms`` (the same step with a
@@ -274,9 +276,9 @@ def measure_walk(config: Config, source: str, steps: int = 8,
     while not cont.update_times and time.monotonic() < wait:
         time.sleep(0.05)                    # the worker's first scan, standing still
     first = len(cont.update_times)
-    t0 = time.perf_counter()
+    t0, p0 = time.perf_counter(), time.process_time()
     answers = walk(s, steps, pace_s)
-    walked = time.perf_counter() - t0
+    walked, cpu = time.perf_counter() - t0, time.process_time() - p0
     fused = len(cont.update_times) - first
     costs = cont.costs[first:] or cont.costs
     s.close(wait_s=0.0)
@@ -287,6 +289,7 @@ def measure_walk(config: Config, source: str, steps: int = 8,
     return {"source": source, "steps": steps, "pace_s": pace_s,
             "walk_s": round(walked, 2), "fused_scans": fused,
             "updates_per_second": round(fused / walked, 2) if walked > 0 else None,
+            "process_ms_per_update": round(cpu * 1000.0 / fused, 1) if fused else None,
             "scan_median_ms": median_ms([c[0] for c in costs]),
             "scan_process_median_ms": median_ms([c[1] for c in costs]),
             "step_answer_median_ms": median_ms(answers),
