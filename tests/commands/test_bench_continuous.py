@@ -18,7 +18,8 @@ def test_bench_walks_in_continuous_mode_and_reports_the_update_rate(tmp_path, ca
     assert c["fused_scans"] >= 0 and c["walk_s"] > 0
     assert c["scan_median_ms"] > 0 and c["step_answer_median_ms"] > 0
     assert c["scan_step_median_ms"] > 0
-    assert "fused scans a second (target at least 1)" in printed
+    assert "process_ms_per_update" in c
+    assert "fused scans a second (target at least 1;" in printed
 
 
 def test_bench_refuses_walk_steps_out_of_range(tmp_path, capsys) -> None:
