@@ -16,12 +16,15 @@ Keys are read one at a time from the terminal in cbreak mode, without echo, from
 first scan, so keys typed while it starts are neither echoed raw nor lost.
 
 Keys are decoded from the bytes a terminal sends (arrows ``ESC [ A``..., Page Up and Down,
-Shift+Tab, a lone Escape) into the key map's names and handed, in order, to one worker thread
-that runs the session (:func:`~app.console.core.run_keys`).
+Shift+Tab, a lone Escape) by prompt_toolkit's VT100 parser into the key map's names
+(:class:`KeyDecoder`) and handed, in order, to one worker thread that runs the session
+(:func:`~app.console.core.run_keys`). Only prompt_toolkit's input side is used: it draws
+nothing, so nothing is redrawn.
 """
 
 from __future__ import annotations
 
+import codecs
 import contextlib
 import os
 import queue
@@ -32,78 +35,67 @@ import unicodedata
 from collections.abc import Callable, Iterator
 from typing import IO, TextIO
 
+from prompt_toolkit.input.vt100_parser import Vt100Parser
+from prompt_toolkit.key_binding.key_processor import KeyPress
+from prompt_toolkit.keys import Keys
+
 from app.console.core import SessionCore, run_keys
 
 ESCAPE_WAIT_S = 0.05
 """A lone Escape byte followed by nothing within this time is the Escape key."""
 
-SEQUENCES: dict[bytes, str] = {
-    b"\x1b[A": "up", b"\x1b[B": "down", b"\x1b[C": "right", b"\x1b[D": "left",
-    b"\x1bOA": "up", b"\x1bOB": "down", b"\x1bOC": "right", b"\x1bOD": "left",
-    b"\x1b[H": "home", b"\x1b[F": "end", b"\x1b[1~": "home", b"\x1b[4~": "end",
-    b"\x1b[5~": "pageup", b"\x1b[6~": "pagedown", b"\x1b[3~": "delete", b"\x1b[Z": "s-tab",
+NAMES: dict[str, str] = {
+    Keys.Up.value: "up", Keys.Down.value: "down", Keys.Left.value: "left",
+    Keys.Right.value: "right", Keys.Home.value: "home", Keys.End.value: "end",
+    Keys.PageUp.value: "pageup", Keys.PageDown.value: "pagedown", Keys.Delete.value: "delete",
+    Keys.BackTab.value: "s-tab", Keys.ControlM.value: "enter", Keys.ControlJ.value: "enter",
+    Keys.ControlI.value: "tab", Keys.ControlH.value: "backspace", Keys.ControlC.value: "c-c",
+    Keys.ControlD.value: "c-d", Keys.Escape.value: "escape", " ": "space",
 }
-"""Escape sequences of the keys the key map names."""
-
-BYTES: dict[bytes, str] = {
-    b"\r": "enter", b"\n": "enter", b"\t": "tab", b"\x7f": "backspace", b"\x08": "backspace",
-    b" ": "space", b"\x03": "c-c", b"\x04": "c-d", b"\x1b": "escape",
-}
+"""The key map's names of the keys prompt_toolkit's parser reports (by its key values)."""
 
 
-def decode(data: bytes) -> tuple[list[str], bytes]:
-    """Key names in a chunk of terminal input, and the bytes of an unfinished sequence.
+class KeyDecoder:
+    """Terminal input bytes to the key map's names, with prompt_toolkit's VT100 parser.
 
-    Args:
-        data: bytes read from the terminal (may end inside an escape sequence).
-
-    Returns:
-        ``(names, rest)``: the keys, in order; ``rest`` starts an escape sequence that needs
-        more bytes (the caller waits :data:`ESCAPE_WAIT_S`, then calls :func:`flush`).
+    The parser knows the escape sequences terminals send (arrows, Page Up and Down, Shift+Tab,
+    function keys, bracketed paste, cursor-position replies); the keys the key map has no name
+    for (function keys, Shift+arrows) are dropped whole, never typed as their bytes. Bytes are
+    decoded as UTF-8 incrementally, so a character split between two reads is one key.
     """
-    names: list[str] = []
-    i = 0
-    while i < len(data):
-        if data[i:i + 1] == b"\x1b":
-            found = next((s for s in SEQUENCES if data.startswith(s, i)), None)
-            if found is not None:
-                names.append(SEQUENCES[found])
-                i += len(found)
-                continue
-            tail = data[i:]
-            if any(s.startswith(tail) for s in SEQUENCES) and len(tail) < 4:
-                return names, tail
-            if len(tail) > 1 and tail[1:2] in (b"[", b"O"):
-                # an escape sequence we do not name: skip it whole (up to its final byte)
-                j = i + 2
-                while j < len(data) and not (0x40 <= data[j] <= 0x7E):
-                    j += 1
-                i = j + 1
-                continue
-            names.append("escape")
-            i += 1
-            continue
-        # one UTF-8 character
-        j = i + 1
-        while j < len(data) and (data[j] & 0xC0) == 0x80:
-            j += 1
-        raw = data[i:j]
-        i = j
-        if raw in BYTES:
-            names.append(BYTES[raw])
-            continue
-        text = raw.decode("utf-8", errors="ignore")
-        if text and text.isprintable():
-            names.append(text)
-    return names, b""
 
+    def __init__(self) -> None:
+        self._names: list[str] = []
+        self._parser = Vt100Parser(self._key)
+        self._utf8 = codecs.getincrementaldecoder("utf-8")(errors="ignore")
+        self.pending = False
+        """True while the input ends inside a possible escape sequence (:meth:`flush` ends it)."""
 
-def flush(rest: bytes) -> list[str]:
-    """The keys of an unfinished sequence nothing followed: a lone Escape, or Alt+key."""
-    if not rest:
-        return []
-    names, more = decode(rest[1:]) if len(rest) > 1 else ([], b"")
-    return ["escape", *names, *flush(more)]
+    def _key(self, press: KeyPress) -> None:
+        key = press.key.value if isinstance(press.key, Keys) else press.key
+        name = NAMES.get(key)
+        if name is None and not isinstance(press.key, Keys) and key.isprintable():
+            name = key
+        if name is not None:
+            self._names.append(name)
+
+    def feed(self, data: bytes) -> list[str]:
+        """The keys completed by ``data``, in order."""
+        text = self._utf8.decode(data)
+        self._parser.feed(text)
+        if text:
+            self.pending = "\x1b" in text[-8:]
+        return self._take()
+
+    def flush(self) -> list[str]:
+        """The keys of an unfinished sequence nothing followed: a lone Escape, or Alt+key."""
+        self._parser.flush()
+        self.pending = False
+        return self._take()
+
+    def _take(self) -> list[str]:
+        names, self._names = self._names, []
+        return names
 
 
 @contextlib.contextmanager
@@ -267,20 +259,21 @@ class LineConsole:
                 line.show(self.session.prompt())
 
     def _read(self, worker: threading.Thread) -> None:
-        rest = b""
+        keys = KeyDecoder()
         while worker.is_alive():
-            ready, _, _ = select.select([self._fd], [], [], ESCAPE_WAIT_S if rest else 0.1)
+            wait = ESCAPE_WAIT_S if keys.pending else 0.1
+            ready, _, _ = select.select([self._fd], [], [], wait)
             if not ready:
-                for name in flush(rest):
+                for name in keys.flush():
                     self._put(name)
-                rest = b""
                 continue
             chunk = os.read(self._fd, 256)
             if not chunk:  # end of input
+                for name in keys.flush():
+                    self._put(name)
                 self._keys.put(None)
                 return
-            names, rest = decode(rest + chunk)
-            for name in names:
+            for name in keys.feed(chunk):
                 self._put(name)
 
     def _put(self, name: str) -> None:
@@ -309,4 +302,4 @@ class LineConsole:
         return self.exit_reason
 
 
-__all__ = ["LineConsole", "PromptLine", "cells", "decode", "flush", "prompted_stdout"]
+__all__ = ["KeyDecoder", "LineConsole", "PromptLine", "cells", "prompted_stdout"]

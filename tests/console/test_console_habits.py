@@ -286,13 +286,16 @@ def test_no_floor_or_an_unseen_corridor_is_not_safe(make_model):
 
 
 def test_terminal_bytes_decode_to_the_key_map_names():
-    from app.console.lines import decode, flush
+    from app.console.lines import KeyDecoder
 
-    names, rest = decode(b"h\x1b[A\x1b[Bq \r\t\x7f!\x1b[5~\x1b[6~\x1b[Z\x03")
+    keys = KeyDecoder()
+    names = keys.feed(b"h\x1b[A\x1b[Bq \r\t\x7f!\x1b[5~\x1b[6~\x1b[Z\x03")
     assert names == ["h", "up", "down", "q", "space", "enter", "tab", "backspace", "!",
-                     "pageup", "pagedown", "s-tab", "c-c"] and rest == b""
-    names, rest = decode(b"a\x1b")  # a lone Escape, or the start of an arrow
-    assert names == ["a"] and rest == b"\x1b"
-    assert flush(rest) == ["escape"]
-    assert decode(b"\x1b[15~x") == (["x"], b"")  # F5: not a key of the map, skipped whole
-    assert decode("é".encode()) == (["é"], b"")
+                     "pageup", "pagedown", "s-tab", "c-c"]
+    assert keys.flush() == []
+    assert keys.feed(b"a\x1b") == ["a"]  # a lone Escape, or the start of an arrow
+    assert keys.pending
+    assert keys.flush() == ["escape"] and not keys.pending
+    assert keys.feed(b"\x1b[15~x\x1b[1;2A") == ["x"]  # F5, Shift+Up: not in the map, dropped
+    assert keys.feed(b"\x1b[") == [] and keys.feed(b"B") == ["down"]  # split between reads
+    assert keys.feed("é".encode()[:1]) == [] and keys.feed("é".encode()[1:]) == ["é"]
