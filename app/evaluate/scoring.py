@@ -14,8 +14,10 @@ Matching rules (also printed by ``guidedog evaluate --help``):
   a door's state is right when it equals the true state. Only those the sensor reaches are
   scored (ideal returns on or through them); a found one at an unseen one is not false.
 - what is scored: the hazards and objects the scanner can see at all (an ideal return in the
-  hazard's region, 10 on the object: fewer are a speck no scan tells from noise); the others
-  are listed as unseen, not counted.
+  hazard's region within 6 metres of the scanner, 10 on the object: fewer are a speck no scan
+  tells from noise; a pit whose near edge is close but whose returns all lie beyond 6 metres,
+  past a lidar's blind ring, is not seen within range); the others are listed as unseen, not
+  counted.
 - hazards: a true hazard whose region is within 6 metres is found when a found hazard of the
   same family (down: step_down, stairs_down, drop_off; up: step_up, stairs_up; ramp: ramp_up,
   ramp_down; low_obstacle; overhang) has its position within 0.5 metres of the true region.
@@ -131,9 +133,12 @@ def score_openings(found: list[dict], true: list[dict], with_state: bool) -> dic
 
 def score_hazards(found: list[HazardItem], true: list[dict],
                   objects: list[dict]) -> dict[str, Any]:
-    targets = [t for t in true if t["distance"] <= HAZARD_RANGE_M and t.get("seen", True)]
-    unseen = [t["id"] for t in true if t["distance"] <= HAZARD_RANGE_M
-              and not t.get("seen", True)]
+    def seen(t: dict) -> bool:      # an ideal return in its region, within the scored range
+        return bool(t.get("seen", True)) and (t.get("seen_from_m") is None
+                                              or t["seen_from_m"] <= HAZARD_RANGE_M)
+
+    targets = [t for t in true if t["distance"] <= HAZARD_RANGE_M and seen(t)]
+    unseen = [t["id"] for t in true if t["distance"] <= HAZARD_RANGE_M and not seen(t)]
     hit, missed, missed_down = 0, [], []
     by_type: dict[str, dict[str, int]] = {}
     for t in targets:

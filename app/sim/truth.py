@@ -280,7 +280,12 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
         elif h["feature"] == "cable":
             h["seen"] = True
         else:
-            h["seen"] = bool(len(poly) >= 3 and points_in_polygon(hits_xy, poly).any())
+            inside = points_in_polygon(hits_xy, poly) if len(poly) >= 3 \
+                else np.zeros(len(hits_xy), dtype=bool)
+            h["seen"] = bool(inside.any())
+            # how near the scanner its nearest ideal return lies (a pit whose near edge is
+            # close but seen only at its far bottom, beyond a lidar's blind ring, is seen there)
+            h["seen_from_m"] = _r(np.hypot(*hits_xy[inside].T).min()) if inside.any() else None
     for k, obj in enumerate(objects):
         obj["seen"] = bool(np.count_nonzero(instance == f"object-{k}") >= SEEN_MIN_RETURNS)
     rot, _ = pose_matrix(pose)

@@ -43,6 +43,18 @@ def test_hazards_by_family_range_and_false_ones():
     assert s["found"] == 0 and s["missed_drops"] == ["hazard-1"]
 
 
+def test_a_drop_seen_only_beyond_the_scored_range_is_unseen_not_missed():
+    """A pit whose near edge is 4 m away, its only ideal returns on its far bottom 6.5 m away
+    (a lidar's blind ring): not seen within the 6 metres scored, so listed as unseen."""
+    region = [[4, -1], [8, -1], [8, 1], [4, 1]]
+    pit = {"id": "hazard-1", "type": "drop_off", "region": region, "distance": 4.0,
+           "seen": True, "seen_from_m": 6.5}
+    s = scoring.score_hazards([], [pit], [])
+    assert s["true"] == 0 and s["missed_drops"] == [] and s["unseen"] == ["hazard-1"]
+    s = scoring.score_hazards([], [{**pit, "seen_from_m": 4.2}], [])
+    assert s["true"] == 1 and s["missed_drops"] == ["hazard-1"]
+
+
 def test_objects_matched_once_nearest_first_with_a_confusion_table():
     true = [{"class": "chair", "center": [1.0, 0.0], "size": [0.45, 0.45, 0.9]},
             {"class": "table", "center": [2.0, 0.0], "size": [1.4, 0.8, 0.74]}]
