@@ -227,16 +227,20 @@ def test_the_floor_map_moves_with_the_user():
     assert hits[0] == pytest.approx((0.05, -0.55), abs=0.06)
 
 
-def test_icp_finds_the_step_between_two_scans():
-    rng = np.random.default_rng(0)
-    n = 4000
+def room_cloud(n: int = 4000, seed: int = 0) -> np.ndarray:
+    """Returns of a room by hand, floor at z = 0: the floor, three walls and a box."""
+    rng = np.random.default_rng(seed)
     floor = np.column_stack([rng.uniform(-3, 5, n), rng.uniform(-3, 3, n), np.zeros(n)])
     front = np.column_stack([np.full(n, 5.0), rng.uniform(-3, 3, n), rng.uniform(0, 2.5, n)])
     left = np.column_stack([rng.uniform(-3, 5, n), np.full(n, 3.0), rng.uniform(0, 2.5, n)])
     right = np.column_stack([rng.uniform(-3, 5, n), np.full(n, -3.0), rng.uniform(0, 2.5, n)])
     box = np.column_stack([rng.uniform(1.0, 1.5, n // 4), rng.uniform(-1.0, -0.6, n // 4),
                            rng.uniform(0, 0.8, n // 4)])
-    world = np.vstack([floor, front, left, right, box])
+    return np.vstack([floor, front, left, right, box])
+
+
+def test_icp_finds_the_step_between_two_scans():
+    world = room_cloud()
     truth = Pose(0.4, 0.1, 12.0)              # the second scan: 40 cm on, turned 12 degrees
     second = world.copy()
     second[:, :2] = truth.to_user(world[:, :2])

@@ -30,10 +30,13 @@ from app.console import browse
 from app.console.actions import action
 from app.console.core import SessionCore, priority_of
 from app.console.surveyors import SourceSurveyor, Survey
-from app.fusion import SAME_M, Change, FusedMap, Pose
+from app.fusion import SAME_M, Change, FusedMap, Pose, register_clouds, user_points
 from app.speech import Priority
 
 log = logging.getLogger("guidedog.console")
+
+MIN_FITNESS = 0.3
+"""A registration that matched less of a scan's points than this is not trusted."""
 
 
 class Continuous:
@@ -58,6 +61,8 @@ class Continuous:
         self._stop = threading.Event()
         self._wake = threading.Event()
         self._scanned_at: Pose | None = None
+        self._registered = Pose()
+        self._last_cloud: Any = None
         session.fuse = self.fused
         session.answer_step = self.answer_step
         session.on_close.append(self.close)
@@ -66,15 +71,39 @@ class Continuous:
     # -- the pose and the map ----------------------------------------------------------
 
     def pose(self) -> Pose:
-        """Where the user stands now (the origin when nobody walks)."""
+        """Where the user stands now: a simulated scene's walker, else where the scans
+        registered so far put the scanner (the first scan's place when none moved it)."""
         w = self.s.surveyor.walker
-        return Pose() if w is None else Pose(w.position[0], w.position[1], w.heading)
+        return self._registered if w is None else Pose(w.position[0], w.position[1],
+                                                       w.heading)
 
-    def fused(self, model: dict[str, Any]) -> dict[str, Any]:
+    def register(self, survey: Survey) -> None:
+        """In continuous mode, a scan of a source that does not walk (the scanner carried, a
+        cloud file) registered to the one before it (:func:`app.fusion.register_clouds`,
+        point-to-plane ICP on the floor-aligned clouds, from the last pose): the scanner's
+        pose moves by what the registration found, unless it matched less than
+        :data:`MIN_FITNESS` of the points (then it is taken to have stood still)."""
+        if not self.on or self.s.surveyor.walker is not None or survey.cloud is None:
+            return
+        pts = user_points(survey.cloud, survey.model)
+        if pts is None:
+            return
+        if self._last_cloud is not None:
+            reg = register_clouds(self._last_cloud, pts)
+            if reg.fitness >= MIN_FITNESS:
+                prev = self._registered
+                x, y = prev.to_world((reg.pose.x, reg.pose.y))
+                self._registered = Pose(float(x), float(y),
+                                        (prev.heading + reg.pose.heading + 180.0) % 360.0
+                                        - 180.0)
+        self._last_cloud = pts
+
+    def fused(self, survey: Survey) -> dict[str, Any]:
         """A fresh scan (taken from where the user stands now) into the map: its items with
         their stable ids, and in continuous mode all that the map remembers."""
+        self.register(survey)
         pose = self.pose()
-        changes = self.map.update(model, pose)
+        changes = self.map.update(survey.model, pose)
         self._scanned_at = pose
         if self.on:
             self._say_changes(changes)
@@ -173,6 +202,9 @@ class Continuous:
         with s._lock:
             if s.done or not self.on:
                 return False
+            if s.surveyor.walker is None:
+                self.register(survey)
+                pose = self.pose()
             changes = self.map.update(survey.model, pose)
             self._scanned_at = pose
             self.update_times.append(self._clock())

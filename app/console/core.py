@@ -28,7 +28,7 @@ from app.console.actions import ACTIONS
 from app.console.announcer import Announcer
 from app.console.approach import Alert, ApproachTracker, floor_unseen
 from app.console.events import EventSink
-from app.console.surveyors import Surveyor
+from app.console.surveyors import Survey, Surveyor
 from app.console.walk import StepResult
 from app.errors import DeviceError
 from app.phrasing import Phraser
@@ -175,8 +175,8 @@ class SessionCore:
         self.floor_unseen = False
         self.started = False
         """:meth:`start` is over (the first scan taken, or failed, and said)."""
-        self.fuse: Callable[[dict[str, Any]], dict[str, Any]] | None = None
-        """Turns a fresh scan's model into the one browsed (``app.console.continuous``: the
+        self.fuse: Callable[[Survey], dict[str, Any]] | None = None
+        """Turns a fresh scan into the model browsed (``app.console.continuous``: the
         items with ids stable across rescans, in continuous mode the fused map); None: as
         it is."""
         self.answer_step: Callable[[], bool] | None = None
@@ -466,7 +466,7 @@ class SessionCore:
             if survey is None:
                 return False
             self.scans += 1
-            self.use_model(survey.model if self.fuse is None else self.fuse(survey.model))
+            self.use_model(survey.model if self.fuse is None else self.fuse(survey))
             self.emit("scan_done", points=survey.points,
                       duration_ms=round(survey.duration_ms, 1), model=f"scan-{self.scans}")
             self.say_scan(after_walk=after_walk)

@@ -22,11 +22,14 @@ Progress = Callable[[int], None]
 
 @dataclass(frozen=True)
 class Survey:
-    """One analysed scan: the scene model, the raw point count, and how long it all took."""
+    """One analysed scan: the scene model, the raw point count, and how long it all took;
+    ``cloud``, the raw points (sensor frame) when the surveyor keeps them (continuous mode
+    registers a scan of a source that does not walk to the one before)."""
 
     model: dict[str, Any]
     points: int
     duration_ms: float
+    cloud: Any = None
 
 
 class Surveyor(Protocol):
@@ -117,7 +120,8 @@ class SourceSurveyor:
             progress(len(points))
         result = understand(points, self.config.analysis, source=source, load_ms=load_ms,
                             gravity=gravity, forward=forward)
-        return Survey(result.model, len(points), (time.perf_counter() - t0) * 1000.0)
+        return Survey(result.model, len(points), (time.perf_counter() - t0) * 1000.0,
+                      cloud=points if self.walker is None else None)
 
 
 class ModelSurveyor:

@@ -12,11 +12,12 @@ import dataclasses
 import math
 from typing import Any
 
+import numpy as np
 import pytest
 
 from app.console import browse
 from app.console.session import build_session
-from app.console.surveyors import ModelSurveyor
+from app.console.surveyors import ModelSurveyor, Survey
 from app.console.walk import Walker
 from app.speech import RecordBackend
 
@@ -220,4 +221,59 @@ def test_help_names_the_continuous_key(console_config, make_model):
     s.handle_key("?")
     assert any("c: continuous mode on or off" in line for line in printed)
     assert browse.items_of(s.model, "door")
+    s.close(wait_s=0.0)
+
+
+class _CarriedScanner:
+    """A scanner carried by the user (no walker): each scan the room's cloud from one pose
+    of ``poses`` in turn (sensor frame, 75 cm above the floor) and a model with the box."""
+
+    kind = "scanner"
+    name = "carried"
+    walker = None
+
+    def __init__(self, make_model: Any, poses: list[Any]) -> None:
+        from tests.test_fusion import room_cloud
+
+        self.world = room_cloud()
+        self.make_model = make_model
+        self.poses = poses
+        self.count = 0
+
+    def survey(self, seed: int, progress: Any = None) -> Survey:
+        pose = self.poses[min(self.count, len(self.poses) - 1)]
+        self.count += 1
+        pts = self.world.copy()
+        pts[:, :2] = pose.to_user(self.world[:, :2])
+        pts[:, 2] -= 0.75
+        model = self.make_model()
+        box = pose.to_user((1.25, -0.8))
+        model["objects"] = [{"id": "object-1", "class": "box", "center": [float(box[0]),
+                                                                         float(box[1])],
+                             "size": [0.5, 0.4, 0.8], "confidence": 0.8,
+                             "distance": round(float(np.hypot(*box)), 3),
+                             "bearing_deg": round(float(np.degrees(np.arctan2(box[1],
+                                                                              box[0]))), 1)}]
+        return Survey(model, len(pts), 0.0, cloud=pts)
+
+
+def test_a_carried_scanner_is_registered_scan_to_scan_and_its_items_keep_their_ids(
+        console_config, make_model):
+    from app.fusion import Pose
+
+    poses = [Pose(), Pose(0.3, 0.0, 0.0), Pose(0.6, 0.1, 10.0)]
+    config = dataclasses.replace(console_config, console=dataclasses.replace(
+        console_config.console, continuous=True))
+    printed: list[str] = []
+    s = build_session(config, surveyor=_CarriedScanner(make_model, poses),
+                      backend=RecordBackend(), printer=printed.append)
+    _no_worker(s)
+    s.start()
+    start = len(printed)
+    for _ in range(2):
+        assert s.continuous.update_now()
+    found = s.continuous.pose()
+    assert (found.x, found.y, found.heading) == pytest.approx((0.6, 0.1, 10.0), abs=0.05)
+    assert [o["id"] for o in s.model["objects"]] == ["object-1"]
+    assert _changes(printed[start:]) == []
     s.close(wait_s=0.0)
