@@ -192,12 +192,8 @@ class Continuous:
             if isinstance(surveyor, SourceSurveyor) and surveyor.walker is not None:
                 surveyor = copy.copy(surveyor)          # the pose now, whatever comes next
                 surveyor.walker = copy.copy(s.surveyor.walker)
-                survey: Survey | None = None
-            else:
-                survey = surveyor.survey(seed)
         t0, c0 = time.perf_counter(), time.thread_time()
-        if survey is None:
-            survey = surveyor.survey(seed)
+        survey = surveyor.survey(seed)      # outside the lock: keys are answered meanwhile
         self.costs.append((time.perf_counter() - t0, time.thread_time() - c0))
         with s._lock:
             if s.done or not self.on:
