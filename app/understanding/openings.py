@@ -73,17 +73,10 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
         in_plane = _in_plane(d_all[fp] - face(s_all[fp]), p)
         occ = ((n > 0) & (np.abs(mean_d) < in_plane)).reshape(nb, 30)
-        # a column filled top to bottom with returns off the face is an open leaf's edge:
-        # before the wall, or beyond it where something before the wall hides the opening's
-        # foot (beyond it with nothing in front, the leaf is seen through its open door)
-        ahead = (d > 0.08) & (d < 1.3)
-        beyond = (d < -0.08) & (d > -1.3)
-        cells = col * 30 + zb
-        in_front = np.bincount(cells[ahead], minlength=nb * 30).reshape(nb, 30)[:, 1:19] > 0
-        behind_it = np.bincount(cells[beyond], minlength=nb * 30).reshape(nb, 30)[:, 1:19] > 0
-        foot_hidden = in_front[:, :8].sum(axis=1) >= 4
-        filled = ((in_front | behind_it).sum(axis=1) >= 16) \
-            & ((in_front.sum(axis=1) >= 16) | foot_hidden | ~behind_it.any(axis=1))
+        # a column filled top to bottom with returns off the face is an open leaf's edge
+        leafy = (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
+        off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
+        filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
         seen = occ.any(axis=1) | filled
         # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall

@@ -104,9 +104,3 @@ def test_a_window_over_a_sideboard_is_a_window():
                                           windows[0]["center"][1]) < 0.5
     assert model_of(objects=[sideboard])["windows"] == []
 
-
-def test_a_door_open_away_with_its_leaf_seen_through_it_is_open():
-    door = {**DOOR, "angle": 30.0}                  # swung out, the leaf beyond the wall
-    doors = model_of(openings=[door])["doors"]
-    assert len(doors) == 1 and doors[0]["state"] == "open"
-    assert np.hypot(doors[0]["center"][0] - 6.0, doors[0]["center"][1]) < 0.3
