@@ -106,7 +106,6 @@ BEARING_STEP_DEG = 5.0    # a floor they miss gives way to a lower one they meet
 BEFORE_SHARE = 0.7        # ... on this share of the bearings (sectors this wide) both are seen
 BAND_SUPPORT_SHARE = 0.4  # ... or holding this share of its support
 WALL_BELOW_M = 0.25       # wall returns this far below a level surface: it is no floor
-WALLS_BELOW_AROUND = 0.5  # ... when more than its support, along this share of the walls' bearings
 FLOOR_SHARE = 0.3         # ... or holding less than this share of the returns below the scanner
 BELOW_SHARE = 0.2         # a floor with this share of its support below it may be a table top
 CEILING_ABOVE_M = 0.3     # a level plane this far above the scanner is a ceiling
@@ -157,14 +156,13 @@ def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest:
     """The floor among the candidate planes, or None.
 
     A candidate needs enough support near the scanner's foot (within :func:`near_radius`),
-    and fewer wall returns more than WALL_BELOW_M below it than that support, or not along
-    WALLS_BELOW_AROUND of the walls' bearings (walls stand on the floor: a table top, or a
-    sliver of a lidar's rings on the walls, has the walls going on below it all round; a
-    floor has them only where a pit lies along them). The floor is the one with the most
-    support near the foot (the lower one on a tie), unless the sensor's lowest rays do not
-    meet it (too few returns within :func:`band_radius`) and a lower one they meet holds
-    BAND_SUPPORT_SHARE of its support or lies before it along its bearings: then that one (a
-    camera's view of a platform ahead or beside, larger than the floor seen before it).
+    and fewer wall returns more than WALL_BELOW_M below it than that support (walls stand on
+    the floor: a table top, or a sliver of a lidar's rings on the walls, has the walls going
+    on below it). The floor is the one with the most support near the foot (the lower one on
+    a tie), unless the sensor's lowest rays do not meet it (too few returns within
+    :func:`band_radius`) and a lower one they meet holds BAND_SUPPORT_SHARE of its support or
+    lies before it along its bearings: then that one (a camera's view of a platform ahead or
+    beside, larger than the floor seen before it).
     """
     need = max(SEARCH_MIN_POINTS, cfg.min_plane_points // 4)
     wall_pts, weight = walls
@@ -175,8 +173,7 @@ def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest:
                                         band_radius(p.offset, lowest)))
         if n < need:
             continue
-        deep = wall_pts @ p.normal + p.offset < -WALL_BELOW_M
-        if np.count_nonzero(deep) * weight > n and _around(wall_pts, deep, p.normal):
+        if np.count_nonzero(wall_pts @ p.normal + p.offset < -WALL_BELOW_M) * weight > n:
             continue
         scored.append((n, -p.offset, i, band >= need))
     if not scored:
@@ -189,16 +186,6 @@ def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest:
         if lower:
             return max(lower)[2]
     return i
-
-
-def _around(points: np.ndarray, sel: np.ndarray, up: np.ndarray) -> bool:
-    """Whether the returns ``sel`` lie in at least WALLS_BELOW_AROUND of the bearings about the
-    foot (BEARING_STEP_DEG sectors) that ``points`` lie in: the walls go on below a table top
-    all round, below a floor only where a pit lies along them."""
-    x, y = _level_axes(up)
-    sector = (np.degrees(np.arctan2(points @ y, points @ x)) % 360.0 // BEARING_STEP_DEG)
-    every = len(np.unique(sector))
-    return bool(every and len(np.unique(sector[sel])) >= WALLS_BELOW_AROUND * every)
 
 
 def _nearest_by_bearing(points: np.ndarray, plane: Plane, x: np.ndarray,

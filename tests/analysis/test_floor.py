@@ -150,16 +150,3 @@ def test_indoors_or_outdoors_from_the_evidence_each_sensor_has(profile, seed, wh
     a, _, _ = _simulated(profile, seed)
     assert a.floor is not None
     assert a.context["setting"] == where
-
-
-def test_a_floor_beside_a_pit_whose_walls_go_on_below_it_is_still_the_floor(config):
-    """The walls of a deep pit along one wall reach 1.5 m below the floor with more returns
-    than the floor holds, but only along that wall: walls below a table top go on all round,
-    below a floor only where a pit lies along them."""
-    rng = np.random.default_rng(4)
-    y = rng.uniform(-4.0, -1.0, 1500)
-    pit = np.stack([np.full(1500, 4.0), y, rng.uniform(-3.2, -1.8, 1500)], axis=1)
-    pts = _room((1.0, 3.8), pit)
-    a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "pit"})
-    assert a.floor is not None
-    assert a.floor.offset == pytest.approx(1.7, abs=0.02)
