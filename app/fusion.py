@@ -455,9 +455,8 @@ def move_grid(grid: Mapping[str, Any], src: Pose, dst: Pose) -> dict[str, Any]:
     inside = (col >= 0) & (col < w) & (row >= 0) & (row < h)
     out = np.full(len(old), ord("?"), dtype=np.uint8)
     out[inside] = codes[row[inside], col[inside]]
-    out = out.reshape(nh, nw)
     return {**grid, "origin": [round(float(lo[0]), 3), round(float(lo[1]), 3)],
-            "rows": [r.tobytes().decode("ascii") for r in out]}
+            "rows": [r.tobytes().decode("ascii") for r in out.reshape(nh, nw)]}
 
 
 # -- registration of real scans ---------------------------------------------------------

@@ -227,7 +227,7 @@ def _structural_up(planes: list[Plane], up: np.ndarray) -> list[np.ndarray]:
     the walls above)."""
     cos_s = np.cos(np.deg2rad(SEARCH_DEG))
     sin_v = np.sin(np.deg2rad(SEARCH_DEG))
-    out = []
+    out: list[np.ndarray] = []
     walls = [p.normal for p in planes if abs(float(p.normal @ up)) < sin_v]
     for k, a in enumerate(walls[:4]):
         for b in walls[k + 1:4]:

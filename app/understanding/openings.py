@@ -146,7 +146,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # the wall there) does
         empty = ~(n > 0).reshape(nb, 30)[:, 1:19].any(axis=1)
         bridge = np.zeros(nb, dtype=bool)
-        for e0, e1 in _runs(empty):
+        for e0, e1 in _runs(np.asarray(empty)):
             bridge[e0:e1] = (e1 - e0) * BIN_M <= p.window_bridge_m
         # where the things standing before the wall cast their shadows on it, seen from the
         # scanner: no window can be told there (a lamp's shade leaves a hole above it)
@@ -188,11 +188,11 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 merged[-1][1] = max(merged[-1][1], pane[1])
             else:
                 merged.append(list(pane))
-        for a0, a1, height in merged:
-            width = (a1 - a0) * BIN_M
+        for m0, m1, height in merged:
+            width = (m1 - m0) * BIN_M
             if p.window_width_min_m <= width <= p.window_width_max_m \
-                    and _framed(seen, int(a0), int(a1), zbuf, w, lo):
-                windows.append(_item(w, lo + (a0 + a1) / 2 * BIN_M, width, wall_id,
+                    and _framed(seen, int(m0), int(m1), zbuf, w, lo):
+                windows.append(_item(w, lo + (m0 + m1) / 2 * BIN_M, width, wall_id,
                                      sill_height=round(height, 2)))
     for kind, items in (("door", doors), ("window", windows)):
         items.sort(key=lambda it: it["distance"])
