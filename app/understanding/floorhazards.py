@@ -785,6 +785,33 @@ def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25)
     return bool(np.mean(~occupied) <= max_empty)
 
 
+def _seen_beyond(grid: Any, gx: np.ndarray, gy: np.ndarray, dist: np.ndarray,
+                 cand: np.ndarray, gap_m: float, bins: int = 360) -> np.ndarray:
+    """Whether anything was seen on the map farther along each candidate cell's bearing than
+    the cell and a gap of ``gap_m`` beyond it (half a metre more): the beams went past there.
+
+    Per one-degree bearing, the farthest cell with any return (floor, obstacle, wall)."""
+    seen = (grid.cells != UNKNOWN).ravel()
+    az = ((np.arctan2(gy, gx).ravel() + np.pi) * (bins / (2 * np.pi))).astype(np.int64) % bins
+    far = np.zeros(bins)
+    np.maximum.at(far, az[seen], dist.ravel()[seen])
+    return far[az[cand]] > dist.ravel()[cand] + gap_m + 0.5
+
+
+def _in_reach(a: Analysis, ground_m: np.ndarray) -> np.ndarray:
+    """Whether floor at these level distances lies well within the sensor's reach (its range
+    to that floor under nine tenths of the farthest return's): had the floor been there, the
+    beams would have seen it. Beyond the reach, a floor ending is the view ending."""
+    pts = a.user_points
+    if pts is None or len(pts) == 0:
+        return np.zeros(len(ground_m), dtype=bool)
+    h = float(a.floor.offset) if a.floor is not None else 0.0     # the sensor's height
+    sample = pts[:: max(1, len(pts) // 20000)]
+    reach = float(np.percentile(np.hypot(np.hypot(sample[:, 0], sample[:, 1]),
+                                         sample[:, 2] - h), 99.5))
+    return np.hypot(ground_m, h) < 0.9 * reach
+
+
 def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat: np.ndarray,
                     inside: np.ndarray, h: np.ndarray) -> list[FloorHazard]:
     """Floor edges followed, away from the scanner, by ``empty_run_cells`` cells with no return.
@@ -829,6 +856,13 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
     keep = np.ones(len(cand), dtype=bool)
     for k in range(1, p.empty_run_cells + 1):
         keep &= free[along(k)[0]]
+    # an edge only where the sensor could have seen floor beyond it: something seen farther
+    # along the same bearing (the beams went on past the gap), or the floor there well within
+    # the sensor's reach. Where neither holds (a depth camera's 5 metres end there), the floor
+    # merely ends in the sensor's view: no edge, no drop, no unknown floor
+    gap_m = p.empty_run_cells * spec.resolution
+    keep[keep] = (_seen_beyond(grid, gx, gy, dist, cand[keep], gap_m)
+                  | _in_reach(a, dist.ravel()[cand[keep]] + gap_m))
     cand, rows, cols, ux, uy = cand[keep], rows[keep], cols[keep], ux[keep], uy[keep]
     # the floor running up to the edge: ``runup_cells`` cells before it, toward the user, all
     # floor with at least ``runup_returns`` returns each (sparse or patchy floor is no evidence)

@@ -131,3 +131,33 @@ def test_a_large_low_platform_is_a_step_up_but_a_bed_sized_one_is_not():
     small = scene_model(floor=[{"type": "step", "region": [2.5, 2.2, 4.5, 3.8],
                                 "height": 0.42}])
     assert not _of(small, "step_up"), small["hazards"]
+
+
+def _camera_model(floor: list | None = None):
+    """A depth camera (5 metres' reach) in a plain 9-metre room, looking along it."""
+    from app.sim.profiles import PROFILES
+
+    cfg = load_config()
+    doc = {"scanner": {"position": [1.0, 3.0], "height": 1.3},
+           "room": {"outline": [[0, 0], [9, 0], [9, 6], [0, 6]], "height": 2.6},
+           "floor": floor or []}
+    sim = Simulator(parse_scene(doc, "camera room"), cfg.scanner,
+                    profile=PROFILES["depth-camera"])
+    return understand(sim.scan(seed=0).points, cfg.analysis,
+                      source={"kind": "scene", "name": "camera room"}).model
+
+
+def test_the_floor_ending_at_the_sensors_reach_is_no_drop():
+    """A depth camera sees the floor to its 5-metre reach and nothing beyond: the floor ends
+    in its view, not at a drop (no drop-off, no unknown floor, no evidence to warn of)."""
+    m = _camera_model()
+    assert m["floor"] is not None
+    assert not _of(m, "drop_off"), m["hazards"]
+
+
+def test_a_drop_within_the_sensors_reach_is_still_found():
+    """The same camera and room with a pit 2.5 metres ahead, well within its reach."""
+    m = _camera_model([{"type": "drop_off", "region": [3.5, 2.0, 5.0, 4.0], "depth": 0.8}])
+    drops = _of(m, "drop_off", "step_down", "stairs_down")
+    assert drops, m["hazards"]
+    assert min(h["distance"] for h in drops) == pytest.approx(2.5, abs=0.4)
