@@ -10,8 +10,6 @@ return at any height, is a possible drop. Ramps are the sloped planes beside the
 
 from __future__ import annotations
 
-import itertools
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -19,268 +17,27 @@ import numpy as np
 from app.analysis.grid import UNKNOWN, WALKABLE
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
+from app.understanding.floorlevels import (
+    Flight,
+    FloorHazard,
+    down_type,
+    edge_cells,
+    flight,
+    levels,
+    medians,
+    peak_levels,
+    profile_levels,
+    region_profile,
+    stairs_of,
+    touching,
+)
+from app.understanding.kerbs import find_kerbs, is_slope
 from app.understanding.params import FloorHazardParams, detector_params
+from app.understanding.ramps import find_ramps
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
-from app.vocabulary import HazardType
 
-
-@dataclass
-class FloorHazard:
-    """A hazard found in the floor map, before ids and severity are given."""
-
-    type: HazardType
-    cells: np.ndarray          # (K, 2) row, col
-    height: float
-    extra: dict
-
-
-def _medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per-cell median of ``h`` and the count, for the cells ``flat``."""
-    n = np.bincount(flat, minlength=size)
-    med = np.full(size, np.nan)
-    if len(flat) == 0:
-        return med, n
-    # the values sorted within each cell: a quick sort of the values, then a stable one of
-    # the cells (as a lexical sort orders them, but faster)
-    order = np.argsort(h)
-    order = order[np.argsort(flat[order], kind="stable")]
-    f, v = flat[order], h[order]
-    starts = np.flatnonzero(np.r_[True, f[1:] != f[:-1]])
-    counts = np.diff(np.r_[starts, len(f)])
-    med[f[starts]] = v[starts + counts // 2]
-    return med, n
-
-
-def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
-           min_share: float = 0.06, min_cells: int | None = None) -> list[float]:
-    """Distinct surface levels among per-cell heights: weighted medians of tight groups that
-    hold ``min_share`` of the weight or at least ``min_cells`` cells (a small deep well in a
-    large sunken floor is a level of its own)."""
-    if len(values) == 0:
-        return []
-    order = np.argsort(values)
-    v, w = values[order], weights[order]
-    cuts = np.flatnonzero(np.diff(v) > gap) + 1
-    out = []
-    total = w.sum()
-    for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(v)], strict=True):
-        share = w[a:b].sum() / total
-        if (share >= min_share and b - a >= 2) or (min_cells is not None and b - a >= min_cells):
-            cw = np.cumsum(w[a:b])
-            out.append(float(v[a:b][np.searchsorted(cw, cw[-1] / 2)]))
-    return out
-
-
-def peak_levels(values: np.ndarray, weights: np.ndarray, bin_m: float = 0.02,
-                min_share: float = 0.05) -> list[float]:
-    """Surface levels as the peaks of a weighted height histogram: treads stand out even when
-    riser cells fill the heights between them (where :func:`levels`' gaps disappear)."""
-    if len(values) == 0:
-        return []
-    lo = float(values.min())
-    idx = ((values - lo) / bin_m).astype(int)
-    hist = np.bincount(idx, weights=weights)
-    smooth = np.convolve(hist, [0.25, 0.5, 0.25], mode="same")
-    total = smooth.sum()
-    peaks = [i for i in range(len(smooth))
-             if smooth[i] >= min_share * total
-             and smooth[i] >= (smooth[i - 1] if i > 0 else 0)
-             and smooth[i] > (smooth[i + 1] if i + 1 < len(smooth) else 0)]
-    return [lo + (i + 0.5) * bin_m for i in peaks]
-
-
-def _stairs(lv: list[float], p: FloorHazardParams,
-            hidden_first: bool = False) -> tuple[int, float] | None:
-    """Steps and rise when the levels (ordered away from the floor) form a flight.
-
-    A level may be hidden behind the tread in front of it, so the rises between the levels
-    seen must be whole multiples (within a fifth) of one rise in ``rise_min_m``..``rise_max_m``.
-    """
-    if len(lv) < 2:
-        return None
-    rises = np.abs(np.diff(np.r_[0.0, lv]))
-    single = rises[(rises >= p.rise_min_m) & (rises <= p.rise_max_m)]
-    if len(single) == 0:
-        return None
-    rise = float(np.median(single))
-    ratio = rises / rise
-    inner = ratio[1:]               # the first riser may be partly hidden: judge by the rest
-    if np.any(np.abs(inner - np.round(inner)) > 0.2) or np.any(np.round(inner) < 1):
-        return None
-    # the first riser may be partly hidden; with ``hidden_first`` (four levels or more) whole
-    # lower treads may be hidden behind something, so it may be a whole number of rises
-    if ratio[0] < 0.5 or (ratio[0] > 1.6 and not (
-            hidden_first and len(lv) >= 4 and abs(ratio[0] - round(ratio[0])) <= 0.3)):
-        return None
-    return int(round(abs(lv[-1]) / rise)), rise
-
-
-@dataclass(frozen=True)
-class Flight:
-    """A flight of stairs read from its profile: ``steps``, the median ``rise`` (metres), the
-    distance along the profile of its ``first_riser``, the height of its ``top`` tread."""
-
-    steps: int
-    rise: float
-    first_riser: float
-    top: float
-
-
-def profile_levels(s: np.ndarray, z: np.ndarray, bin_m: float = 0.02, flat_m: float = 0.025,
-                   min_n: int = 4, same_m: float = 0.03) -> list[tuple[float, float, int, bool,
-                                                                        bool]]:
-    """The surfaces along a profile: returns at distance ``s`` and height ``z``, binned every
-    ``bin_m``; a bin whose middle half of heights spreads less than ``flat_m`` is a tread (its
-    median), any other a riser or clutter (its top, the 90th percentile). Neighbouring bins of
-    alike level are one surface.
-
-    Returns:
-        ``(start, level, bins, flat, gap_before)`` per surface, nearest first: where it starts,
-        its median level, how many bins, whether any bin is flat, and whether empty bins come
-        before it (a riser seen from below, its tread hidden).
-    """
-    if len(s) == 0:
-        return []
-    s0 = float(s.min())
-    b = np.floor((s - s0) / bin_m).astype(np.int64)
-    order = np.lexsort((z, b))
-    b, zs = b[order], z[order]
-    starts = np.flatnonzero(np.r_[True, b[1:] != b[:-1]])
-    n = np.diff(np.r_[starts, len(b)])
-
-    def q(f: float) -> np.ndarray:
-        return zs[starts + np.minimum((n * f).astype(np.int64), n - 1)]
-
-    keep = n >= min_n
-    if not keep.any():
-        return []
-    bins = b[starts][keep]
-    flat = ((q(0.75) - q(0.25)) < flat_m)[keep]
-    lvl = np.where(flat, q(0.5)[keep], q(0.9)[keep])
-    new = np.r_[True, (np.diff(bins) > 1) | (np.abs(np.diff(lvl)) >= same_m)]
-    gid = np.cumsum(new) - 1
-    first = np.flatnonzero(new)
-    count = np.bincount(gid)
-    med = np.array([np.median(lvl[gid == g]) for g in range(len(first))])
-    anyflat = np.bincount(gid, weights=flat.astype(float)) > 0
-    gap = np.r_[True, np.diff(bins)[first[1:] - 1] > 1]
-    return [(s0 + float(bins[i]) * bin_m, float(m), int(c), bool(f), bool(g))
-            for i, m, c, f, g in zip(first, med, count, anyflat, gap, strict=True)]
-
-
-def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardParams,
-           same_m: float = 0.03, consistent: float = 0.35) -> Flight | None:
-    """The longest flight of consistent riser and tread pairs in a profile, or None.
-
-    From a tread one rise above the local floor, each next step must rise
-    ``rise_min_m``..``rise_max_m`` over a run of ``run_min_m``..``run_max_m`` and, from the
-    third, stay within ``consistent`` (a share) of the median rise and run so far. A step
-    needs its tread seen (two flat bins), except from the third on, where a riser alone will
-    do (treads at or above the sensor's eye hide and only their risers show). What breaks
-    the pattern (edge points, a rail, clutter) is passed over; no step within a run's length
-    ends the flight, so the background above the top tread adds nothing.
-    """
-    ev = profile_levels(s, z, same_m=same_m)
-    best: Flight | None = None
-    for i, (s0, l0, nb0, f0, _) in enumerate(ev):
-        floor = next((e[1] for e in ev[:i][::-1] if abs(e[1]) < same_m), 0.0)
-        if not (f0 and nb0 >= 2 and p.rise_min_m <= l0 - floor <= p.rise_max_m):
-            continue
-        # risers where the surfaces change level (midway across what hides the change)
-        at, rises, cur, cur_end = [s0], [l0 - floor], l0, s0 + nb0 * 0.02
-        for s1, l1, nb1, f1, _ in ev[i + 1:]:
-            if abs(l1 - cur) < same_m:
-                cur_end = max(cur_end, s1 + nb1 * 0.02)
-                continue
-            seen = f1 and nb1 >= 2
-            # a tread seen starts past its riser, by what hides the change; a riser alone
-            # (its tread hidden at or above the sensor's eye) is where it starts
-            riser = (cur_end + s1) / 2.0 if seen else s1
-            r, run = l1 - cur, riser - at[-1]
-            hidden = not seen and len(rises) >= 2
-            # the first tread's near edge may hide behind the floor's cells: no least run
-            ok = (p.rise_min_m <= r <= p.rise_max_m and run <= p.run_max_m
-                  and (len(at) == 1 or run >= p.run_min_m) and (seen or hidden))
-            if ok and len(rises) >= 2:
-                mr = float(np.median(rises))
-                ok = abs(r - mr) <= consistent * mr
-                if ok and len(at) >= 4:
-                    mrun = float(np.median(np.diff(at[1:])))
-                    ok = abs(run - mrun) <= consistent * 1.3 * mrun
-            if ok:
-                at.append(riser)
-                rises.append(r)
-                cur, cur_end = l1, s1 + nb1 * 0.02
-            elif s1 - at[-1] > p.run_max_m:
-                break
-        if best is None or len(at) > best.steps:
-            best = Flight(len(at), float(np.median(rises)), at[0], cur)
-    return best
-
-
-def _region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
-                    inside: np.ndarray, keep: np.ndarray,
-                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
-    """The returns over a region's cells as a profile up the flight: distance along its
-    uphill direction (a plane fitted to the returns; the line of sight to the region's
-    nearest cell when they are level) and height, within ``half_width_m`` of the line
-    through the region's middle."""
-    gx, gy = spec.centers()
-    d = np.hypot(gx, gy)
-    r, c = np.unravel_index(np.argmin(np.where(region, d, np.inf)), region.shape)
-    axis = np.array([gx[r, c], gy[r, c]]) / max(float(d[r, c]), 1e-9)
-    sel = inside & keep & region.ravel()[np.where(inside, flat, 0)]
-    xy, z = pts[sel, :2], pts[sel, 2]
-    if len(xy) < 20:
-        return np.zeros(0), np.zeros(0)
-    middle = xy.mean(axis=0)
-    coef = np.linalg.lstsq(np.c_[xy - middle, np.ones(len(xy))], z, rcond=None)[0]
-    if np.hypot(coef[0], coef[1]) > 0.05:             # steeper than 1 in 20: a flight's way
-        axis = coef[:2] / np.hypot(coef[0], coef[1])
-    rel = xy - middle
-    near = np.abs(rel @ np.array([-axis[1], axis[0]])) < half_width_m
-    return rel[near] @ axis, z[near]
-
-
-def _edge_cells(region: np.ndarray, walkable: np.ndarray, spec,
-                cells_grid: np.ndarray | None = None) -> np.ndarray:
-    """The unknown cells between the user's floor and a lower region: where the floor ends.
-
-    Along the line from the user to each of the region's nearest cells, the cells after the
-    last walkable one belong to the hazard, so that its nearest point is the floor's edge.
-    """
-    if cells_grid is None:
-        cells_grid = np.where(walkable, WALKABLE, UNKNOWN).astype(np.uint8)
-    cells = np.argwhere(region)
-    gx, gy = spec.centers()
-    d = np.hypot(gx[region], gy[region])
-    near = cells[np.argsort(d)[: max(1, min(len(d), 12))]]
-    out = []
-    res = spec.resolution
-    for r, c in near:
-        x, y = gx[r, c], gy[r, c]
-        dist = float(np.hypot(x, y))
-        t = np.linspace(0.0, 1.0, max(2, int(dist / (res / 2))))
-        rr = np.floor((y * t - spec.origin[1]) / res).astype(int)
-        cc = np.floor((x * t - spec.origin[0]) / res).astype(int)
-        ok = (rr >= 0) & (rr < spec.shape[0]) & (cc >= 0) & (cc < spec.shape[1])
-        rr, cc = rr[ok], cc[ok]
-        # back from the region toward the user, over unknown cells only: an obstacle or the
-        # floor on the way ends the edge's shadow
-        unknown = cells_grid[rr, cc] == UNKNOWN
-        stop = np.flatnonzero(~unknown[:-1])
-        if len(stop) == 0 or not walkable[rr[stop[-1]], cc[stop[-1]]]:
-            continue
-        last = int(stop[-1])
-        seg = np.stack([rr[last + 1:], cc[last + 1:]], axis=1)
-        if len(seg):
-            out.append(seg)
-    return np.unique(np.concatenate(out), axis=0) if out else np.zeros((0, 2), dtype=int)
-
-
-def _touching(region: np.ndarray, target: np.ndarray) -> bool:
-    """Whether a region of cells touches (8-neighbours) any target cell."""
-    return bool((grow(region, 1) & target).any())
+__all__ = ["Flight", "FloorHazard", "detect_floor_hazards", "flight", "levels", "outline",
+           "peak_levels", "profile_levels"]
 
 
 def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
@@ -301,12 +58,12 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found: list[FloorHazard] = []
     claimed = np.zeros(spec.shape, dtype=bool)
 
-    ramps = _ramps(a, cfg, p, claimed, pts, flat, inside)
+    ramps = find_ramps(a, cfg, p, claimed, pts, flat, inside)
     found += ramps
 
     # lower regions: cells whose returns lie below the floor; near ones merged into one
     below = inside & (h < -tol) & (h > -5.0)
-    med_below, n_below = _medians(flat[below], h[below], size)
+    med_below, n_below = medians(flat[below], h[below], size)
     _, _, sd_below = cell_stats(flat[below], h[below], size)
     floor_n = grid.floor.ravel()
     lower = ((n_below >= 2) & (n_below > floor_n)).reshape(spec.shape) & ~claimed
@@ -316,7 +73,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         region = (labels == k) & lower
         if region.sum() < 3:
             continue
-        touches = _touching(grow(region, p.merge_cells), walkable)
+        touches = touching(grow(region, p.merge_cells), walkable)
         idx = np.flatnonzero(region.ravel())
         use = idx[sd_below[idx] < p.flat_sd_m]          # horizontal surfaces only, no faces
         if len(use) < 2:
@@ -327,9 +84,9 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             continue
         if not touches and (abs(lv[-1]) < p.deep_m or region.sum() < 10):
             continue
-        edge = _edge_cells(region, walkable, spec, grid.cells)
+        edge = edge_cells(region, walkable, spec, grid.cells)
         cells = np.concatenate([np.argwhere(region), edge])
-        st = _stairs(lv, p)
+        st = stairs_of(lv, p)
         if st is not None:
             steps, rise = st
             found.append(FloorHazard("stairs_down", cells, -steps * rise,
@@ -340,11 +97,11 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
             med = med_below.reshape(spec.shape)
             deep = region & (med < lv[0] - 0.05)
             shallow = np.concatenate([np.argwhere(region & ~deep), edge])
-            found.append(FloorHazard(_down_type(lv[0], p), shallow, lv[0], {}))
-            found.append(FloorHazard(_down_type(lv[-1], p), np.argwhere(deep), lv[-1],
+            found.append(FloorHazard(down_type(lv[0], p), shallow, lv[0], {}))
+            found.append(FloorHazard(down_type(lv[-1], p), np.argwhere(deep), lv[-1],
                                      {"below": round(lv[0], 3)}))
         else:
-            found.append(FloorHazard(_down_type(lv[-1], p), cells, lv[-1], {}))
+            found.append(FloorHazard(down_type(lv[-1], p), cells, lv[-1], {}))
         claimed[cells[:, 0], cells[:, 1]] = True
 
     found = _merge_lower(found, spec.shape)
@@ -353,7 +110,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     band = inside & (h > cfg.obstacle_min_height_m) & (h <= p.raised_band_m)
     on_walls = _on_walls(a, cfg, band, sub)
     band &= ~on_walls
-    med_up, n_up = _medians(flat[band], h[band], size)
+    med_up, n_up = medians(flat[band], h[band], size)
     _, _, sd_up = cell_stats(flat[band], h[band], size)
     raised_top = np.full(spec.shape, np.nan)
     # first the cells with ``stairs_returns`` such returns (stairs and platforms), then the
@@ -368,7 +125,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     if a.context.get("setting") == "outdoors":
         # outdoors the ground tilts: steps are measured across their edges, not against the
         # floor plane (whose lower parts are no step but the road's slope)
-        kerbs = _kerbs(a, p, flat, inside, h)
+        kerbs = find_kerbs(a, p, flat, inside, h)
         # a step is the kerb it lies at only when both go the same way (a sunken area's far
         # edge, a kerb up out of it, leaves its near edge a step down)
         kerb_cells = {"step_up": np.zeros(spec.shape, dtype=bool),
@@ -379,7 +136,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
         near_kerb = {k: grow(v, 3) for k, v in kerb_cells.items()}
         found = [f for f in found if f.type not in ("step_up", "step_down")
                  or (not near_kerb[f.type][f.cells[:, 0], f.cells[:, 1]].any()
-                     and not _is_slope(a, f, walkable, flat, inside, h, p))]
+                     and not is_slope(a, f, walkable, flat, inside, h, p))]
         found += kerbs
     # a flight is not also a ramp: sloped planes through it are its nosings
     flights = np.zeros(spec.shape, dtype=bool)
@@ -425,18 +182,18 @@ def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need
         # treads (flat cells) tell the levels; riser cells spread over a rise
         flat_idx = idx[sd_up[idx] < p.flat_sd_m]
         lv = sorted(levels(med_up[idx], n_up[idx].astype(float)))
-        st = _stairs(lv, p)
+        st = stairs_of(lv, p)
         if st is None:
             for alt in (levels(med_up[flat_idx], n_up[flat_idx].astype(float))
                         if len(flat_idx) >= 3 else [],
                         peak_levels(med_up[idx], n_up[idx].astype(float))):
-                alt_st = _stairs(sorted(alt), p, hidden_first=True)
+                alt_st = stairs_of(sorted(alt), p, hidden_first=True)
                 if alt_st is not None:
                     lv, st = sorted(alt), alt_st
                     break
         cells = np.argwhere(region)
         # stairs only from consistent riser and tread pairs along the flight's profile
-        ps, pz = _region_profile(region, spec, pts, flat, inside,
+        ps, pz = region_profile(region, spec, pts, flat, inside,
                                  (h > -tol) & (h <= cfg.z_max_m) & ~on_walls) \
             if stairs_too else (np.zeros(0), np.zeros(0))
         fl = flight(ps, pz, a.floor.offset, p) if stairs_too and (st is not None
@@ -466,11 +223,6 @@ def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need
 
 
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
-
-
-def _down_type(height: float, p: FloorHazardParams) -> HazardType:
-    """A step down up to ``max_step_up_m`` deep, deeper a drop-off."""
-    return "step_down" if abs(height) <= p.max_step_up_m else "drop_off"
 
 
 def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[FloorHazard]:
@@ -516,274 +268,6 @@ def _on_walls(a: Analysis, cfg: AnalysisConfig, which: np.ndarray,
     on[idx] = (np.abs(sensor[sub[idx]] @ normals + offsets)
                < cfg.ransac_distance_m).any(axis=1)
     return on
-
-
-def _ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed: np.ndarray,
-           returns: np.ndarray, flat_r: np.ndarray, inside_r: np.ndarray) -> list[FloorHazard]:
-    """Sloped planes beside the floor, from ``slope_min_deg`` to ``ramp_max_deg`` steep (a
-    sunken floor's short ramp may be steeper than a sloped floor the user stands on). One
-    steeper than the floor may be (``analysis.ramp_max_deg``) is a ramp only when the
-    ``returns`` over its cells hold no flight either way along it: a plane through a flight's
-    nosings is as steep."""
-    out = []
-    spec = a.grid.spec
-    z = a.floor.normal
-    for k, (p, role) in enumerate(zip(a.planes, a.roles, strict=True)):
-        if role != "other" or k == a.floor.plane:
-            continue
-        n = p.oriented(z).normal
-        tilt = float(np.degrees(np.arccos(np.clip(n @ z, -1, 1))))
-        if not fp.slope_min_deg <= tilt <= fp.ramp_max_deg:
-            continue
-        pts = a.user_points[p.inliers]
-        pts = pts[(np.abs(pts[:, 2]) > cfg.floor_tolerance_m) & (pts[:, 2] > -1.0)
-                  & (pts[:, 2] < 0.5)]
-        if len(pts) < 20:
-            continue
-        flat, inside = spec.cells(pts[:, :2])
-        mask = np.zeros(spec.shape[0] * spec.shape[1], dtype=bool)
-        mask[flat[inside]] = True
-        mask = mask.reshape(spec.shape) & ~claimed
-        labels, count = components(mask, diagonal=True)
-        if count == 0:
-            continue
-        sizes = np.bincount(labels[labels >= 0])
-        mask = labels == int(np.argmax(sizes))
-        keep = mask.ravel()[np.where(inside, flat, 0)] & inside
-        pts = pts[keep]
-        h = pts[:, 2]
-        if mask.sum() < 6 or np.ptp(h) < fp.min_step_m:
-            continue
-        if not _touching(mask, a.grid.cells == WALKABLE):
-            continue
-        nu = a.frame.axes @ n                       # the normal in the user frame
-        downhill = nu[:2] / max(np.linalg.norm(nu[:2]), 1e-9)
-        if not _continuous(pts[:, :2] @ downhill):
-            continue                                # strips along stair nosings: no slope
-        if tilt > cfg.ramp_max_deg:
-            over = inside_r & mask.ravel()[np.where(inside_r, flat_r, 0)] \
-                & (returns[:, 2] > -1.0) & (returns[:, 2] < 0.5)
-            along, up = returns[over, :2] @ downhill, returns[over, 2]
-            if any(f is not None and f.steps >= 2
-                   for f in (flight(along, up, a.floor.offset, fp),
-                             flight(-along, up, a.floor.offset, fp))):
-                continue
-        centre = pts[:, :2].mean(axis=0)
-        going_down = float(downhill @ centre) > 0
-        out.append(FloorHazard("ramp_down" if going_down else "ramp_up", np.argwhere(mask),
-                               -float(np.ptp(h)) if going_down else float(np.ptp(h)),
-                               {"slope_deg": round(tilt, 1),
-                                "gradient_percent": round(100.0 * np.tan(np.radians(tilt)))}))
-        claimed |= mask
-        drop = _ramp_drop(a, fp, mask, pts, going_down)
-        if drop is not None:
-            out.append(drop)
-            claimed[drop.cells[:, 0], drop.cells[:, 1]] = True
-    return out
-
-
-def _ramp_drop(a: Analysis, fp: FloorHazardParams, mask: np.ndarray, pts: np.ndarray,
-               going_down: bool) -> FloorHazard | None:
-    """The step down off a ramp that lies in a sunken floor: where the ramp's surface, at
-    least ``min_step_m`` below the floor, lies right beside the walkable floor (its sides),
-    or, for a ramp going up away from the user, where its low end starts beyond the floor's
-    edge (the shadow between is the step). A ramp whose sides meet the floor at its level,
-    or walls, makes none. Its height is about the deepest such part of the ramp (the tenth
-    percentile of its cells' levels: not one stray cell's)."""
-    spec = a.grid.spec
-    size = spec.shape[0] * spec.shape[1]
-    flat, inside = spec.cells(pts[:, :2])
-    med, _ = _medians(flat[inside], pts[inside, 2], size)
-    med = med.reshape(spec.shape)
-    walk = a.grid.cells == WALKABLE
-    low = mask & (np.nan_to_num(med, nan=0.0) < -fp.min_step_m)
-    if low.sum() < 3:
-        return None
-    side = low & grow(walk & ~mask, 1)
-    cells = [np.argwhere(side)] if side.sum() >= 3 else []
-    if not going_down:
-        edge = _edge_cells(low, walk, spec, a.grid.cells)
-        if len(edge) >= 2:
-            cells.append(edge)
-    if not cells:
-        return None
-    at = np.concatenate(cells)
-    depth = med[at[:, 0], at[:, 1]]
-    depth = depth[np.isfinite(depth)]
-    # near the deepest, but not one stray cell's
-    height = float(np.percentile(depth if len(depth) else med[low], 10))
-    return FloorHazard(_down_type(height, fp), at, height, {"beside": "ramp"})
-
-
-def _shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
-    """``a`` read at each cell's neighbour ``(row + dr, col + dc)`` (``fill`` off the grid)."""
-    rows, cols = a.shape
-    out = np.full(a.shape, fill, dtype=np.result_type(a.dtype, type(fill)))
-    out[max(-dr, 0):rows - max(dr, 0), max(-dc, 0):cols - max(dc, 0)] = \
-        a[max(dr, 0):rows + min(dr, 0), max(dc, 0):cols + min(dc, 0)]
-    return out
-
-
-
-
-def _kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray, inside: np.ndarray,
-           h: np.ndarray) -> list[FloorHazard]:
-    """Kerbs and steps of real ground, measured across their edge from the local ground on
-    each side (a tilted road or pavement, not the floor plane): for every cell and each of
-    four directions, the returns of the two cells before it and of two cells beyond the
-    next must each lie flat (within ``kerb_side_sd_m``); their mean heights then differ by the
-    kerb's height. A slope changes little across a cell and makes no such edge.
-    """
-    spec = a.grid.spec
-    size = spec.shape[0] * spec.shape[1]
-    near_ground = inside & (np.abs(h) < 0.5)
-    n, mean, sd = cell_stats(flat[near_ground], h[near_ground], size)
-    n = n.reshape(spec.shape)
-    s1 = np.nan_to_num(mean * n.ravel()).reshape(spec.shape)
-    s2 = np.nan_to_num((sd * sd + mean * mean) * n.ravel()).reshape(spec.shape)
-    g = mean.reshape(spec.shape)
-    gx, gy = spec.centers()
-    dist = np.hypot(gx, gy)
-    sensor_h = float(a.floor.offset)
-    # where the ground is seen densely (most cells around hold returns) a gap is a shadow;
-    # where it is seen in rings (a lidar far off) gaps are the rings' own
-    seen = (n > 0).astype(float)
-    dense = sum(_shifted(seen, dr, dc, 0.0) for dr in range(-2, 3) for dc in range(-2, 3)) \
-        >= 0.5 * 25
-    side_cells = max(1, int(round(p.kerb_side_m / spec.resolution)))
-    edges = np.zeros(spec.shape, dtype=bool)
-    jump = np.full(spec.shape, np.nan)
-
-    cache: dict[tuple[int, int, int, int], np.ndarray] = {}
-
-    def at(which: int, dr: int, dc: int, k: int) -> np.ndarray:
-        key = (which, dr, dc, k)
-        if key not in cache:
-            src, fill = ((n, 0.0), (s1, 0.0), (s2, 0.0), (g, np.nan))[which]
-            cache[key] = _shifted(src, k * dr, k * dc, fill)
-        return cache[key]
-
-    def side(dr: int, dc: int, ks: range) -> tuple[Any, Any, Any]:   # three arrays
-        nn = sum(at(0, dr, dc, k) for k in ks)
-        ss = sum(at(1, dr, dc, k) for k in ks)
-        qq = sum(at(2, dr, dc, k) for k in ks)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            m = ss / nn
-            return nn, m, np.sqrt(np.maximum(qq / nn - m * m, 0.0))
-
-    for (dr, dc), gap, far in itertools.product(((0, 1), (1, 0), (1, 1), (1, -1)),
-                                                 range(p.kerb_shadow_cells + 1), (True, False)):
-        # the lower side may lie in the step's shadow for a few cells: skip them
-        ga, gb = (0, gap) if far else (gap, 0)
-        away = np.sign(dr * gy + dc * gx)              # +1 where the direction leads away
-        a0, a1 = -side_cells + 1 - ga, -ga             # side A: cells a0..a1
-        b0, b1 = 2 + gb, side_cells + 1 + gb           # side B: cells b0..b1
-        na, ma, va = side(dr, dc, range(a0, a1 + 1))
-        nb, mb, vb = side(dr, dc, range(b0, b1 + 1))
-        # beyond each side, what is seen stays at that side's level: a slope (or a lidar's
-        # rings on it, seen across the gaps between them) keeps changing
-        nc, mc, _ = side(dr, dc, range(b1 + 1, b1 + 1 + p.kerb_beyond_cells))
-        nd, md, _ = side(dr, dc, range(a0 - p.kerb_beyond_cells, a0))
-        # what lies between is unseen (a shadow), or is the one cell of the step's face
-        between = sum((at(0, dr, dc, k) for k in range(a1 + 1, b0)), np.zeros(spec.shape))
-        mid_n, mid_m = at(0, dr, dc, 1), at(3, dr, dc, 1)
-        mid_sd = np.sqrt(np.maximum(np.nan_to_num(at(2, dr, dc, 1) / np.maximum(mid_n, 1)
-                                                  - mid_m * mid_m), 0.0))
-        with np.errstate(invalid="ignore"):
-            j = mb - ma
-            # each side's own tilt, carried across the edge: a slope explains its change
-            tilt = (np.nan_to_num(at(3, dr, dc, a1) - at(3, dr, dc, a0))
-                    + np.nan_to_num(at(3, dr, dc, b1) - at(3, dr, dc, b0)))
-            carried = tilt / 2.0 / max(side_cells - 1, 1) * (b0 + b1 - a0 - a1) / 2.0
-            good = ((na >= 2) & (nb >= 2) & (va < p.kerb_side_sd_m) & (vb < p.kerb_side_sd_m)
-
-                    & ((nc == 0) | (np.abs(mc - mb) < 0.35 * np.abs(j)))
-                    & ((nd == 0) | (np.abs(md - ma) < 0.35 * np.abs(j)))
-                    & (np.abs(j) >= p.min_step_m) & (np.abs(j) <= p.max_step_up_m)
-                    & (np.abs(carried) < 0.5 * np.abs(j))
-                    & ((between == 0) | (gap == 0)))
-            if gap > p.kerb_gap_cells:
-                # across a wider unseen stretch only a shadow: behind a step down, on its
-                # far, lower side, about as long as the step casts it from the sensor's
-                # height (a wider gap, say between a lidar's rings, shows no step)
-                cast = dist * np.abs(j) / np.maximum(sensor_h - np.abs(j), 0.1)
-                good &= (j * away < 0) & (gap * spec.resolution <= 1.5 * cast
-                                          + spec.resolution) & dense
-            if gap == 0:
-                # sharp: the one cell between is unseen, holds the face (its returns spread
-                # over the rise) or lies at one side's level; a slope's lies halfway, flat
-                level = np.minimum(np.abs(mid_m - ma), np.abs(mid_m - mb))
-                good &= ((mid_n == 0) | (mid_sd >= 0.25 * np.abs(j))
-                         | (np.nan_to_num(level, nan=0.0) <= 0.25 * np.abs(j)))
-        # the edge is the cell beside the higher side; its height is signed going away
-        # from the user
-        k = np.where(j > 0, 1 + gb, -ga)
-        for kk in np.unique(k[good]) if good.any() else []:
-            sel = good & (k == kk)
-            mid = _shifted(sel, -int(kk) * dr, -int(kk) * dc, False).astype(bool)
-            signed = _shifted(np.where(sel, j * away, np.nan), -int(kk) * dr, -int(kk) * dc,
-                              np.nan)
-            jump = np.where(mid & ~edges, signed, jump)
-            edges |= mid
-    edges &= dist <= p.kerb_range_m
-    labels, count = components(edges, diagonal=True)
-    out = []
-    walkable = a.grid.cells == WALKABLE
-    sizes = np.bincount(labels[labels >= 0], minlength=count)
-    for lab in np.flatnonzero(sizes >= p.kerb_min_cells):
-        region = labels == lab
-        rc = np.argwhere(region).astype(float)
-        spread = np.sqrt(np.linalg.eigvalsh(np.cov((rc - rc.mean(axis=0)).T)))
-        if spread[0] > p.kerb_width_cells or spread[1] * 3.5 < p.kerb_min_cells:
-            continue                        # a kerb is a line at least kerb_min_cells long
-        if np.mean(n[region] > 0) < p.kerb_seen_share:
-            continue                        # measured across unseen ground: no edge seen
-        js = jump[region]
-        js = js[np.isfinite(js)]
-        up, down = int((js > 0).sum()), int((js < 0).sum())
-        if max(up, down) < 0.8 * len(js):
-            continue                        # rises and falls mixed: rough ground, no kerb
-        height = float(np.median(js[js > 0] if up > down else js[js < 0]))
-        if np.subtract(*np.percentile(np.abs(js), [75, 25])) > 0.03:
-            continue                        # no one height along it
-        # its cells: the edge off the walkable floor (the face, the shadow), so that the map
-        # keeps the pavement up to it walkable
-        off = region & ~walkable
-        cells = np.argwhere(off if off.sum() >= 3 else region)
-        out.append(FloorHazard("step_up" if height > 0 else "step_down", cells, height,
-                               {"kerb": True}))
-    return out
-
-
-def _is_slope(a: Analysis, f: FloorHazard, walkable: np.ndarray, flat: np.ndarray,
-              inside: np.ndarray, h: np.ndarray, p: FloorHazardParams) -> bool:
-    """Whether a step found against the floor plane is the ground's own slope: across the
-    region's edge, the local ground on its two sides (seen within two cells) differs by less
-    than ``min_step_m`` / 2. Where the edge cannot be measured (the lower side hidden) it is
-    kept: a missed drop is the worst error there is."""
-    spec = a.grid.spec
-    near = inside & (np.abs(h) < 0.5)
-    n, mean, _ = cell_stats(flat[near], h[near], spec.shape[0] * spec.shape[1])
-    seen = (n >= 2).reshape(spec.shape)
-    g = mean.reshape(spec.shape)
-    mask = np.zeros(spec.shape, dtype=bool)
-    mask[f.cells[:, 0], f.cells[:, 1]] = True
-    inner = mask & ~walkable & grow(walkable, 2) & seen
-    outer = walkable & grow(mask & ~walkable, 2) & seen
-    if inner.sum() < 3 or outer.sum() < 3:
-        return False
-    return bool(abs(float(np.median(g[inner]) - np.median(g[outer]))) < p.min_step_m / 2)
-
-
-def _continuous(along: np.ndarray, bin_m: float = 0.05, max_empty: float = 0.25) -> bool:
-    """Whether a sloped plane's returns cover its length along the slope without gaps, as a
-    ramp's do; a plane through a flight's nosings holds strips a tread apart."""
-    if len(along) == 0:
-        return False
-    b = np.floor((along - along.min()) / bin_m).astype(np.int64)
-    occupied = np.bincount(b) > 0
-    return bool(np.mean(~occupied) <= max_empty)
-
 
 def _seen_beyond(grid: Any, gx: np.ndarray, gy: np.ndarray, dist: np.ndarray,
                  cand: np.ndarray, gap_m: float, bins: int = 360) -> np.ndarray:

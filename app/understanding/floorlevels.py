@@ -1,0 +1,287 @@
+"""The floor's levels: per-cell medians, distinct surface levels, stairs from riser and tread
+pairs, and the hazard record every floor rule returns (``floorhazards``, ``ramps``, ``kerbs``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.analysis.grid import UNKNOWN, WALKABLE
+from app.understanding.params import FloorHazardParams
+from app.understanding.regions import grow
+from app.vocabulary import HazardType
+
+
+@dataclass
+class FloorHazard:
+    """A hazard found in the floor map, before ids and severity are given."""
+
+    type: HazardType
+    cells: np.ndarray          # (K, 2) row, col
+    height: float
+    extra: dict
+
+
+def medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-cell median of ``h`` and the count, for the cells ``flat``."""
+    n = np.bincount(flat, minlength=size)
+    med = np.full(size, np.nan)
+    if len(flat) == 0:
+        return med, n
+    # the values sorted within each cell: a quick sort of the values, then a stable one of
+    # the cells (as a lexical sort orders them, but faster)
+    order = np.argsort(h)
+    order = order[np.argsort(flat[order], kind="stable")]
+    f, v = flat[order], h[order]
+    starts = np.flatnonzero(np.r_[True, f[1:] != f[:-1]])
+    counts = np.diff(np.r_[starts, len(f)])
+    med[f[starts]] = v[starts + counts // 2]
+    return med, n
+
+
+def levels(values: np.ndarray, weights: np.ndarray, gap: float = 0.04,
+           min_share: float = 0.06, min_cells: int | None = None) -> list[float]:
+    """Distinct surface levels among per-cell heights: weighted medians of tight groups that
+    hold ``min_share`` of the weight or at least ``min_cells`` cells (a small deep well in a
+    large sunken floor is a level of its own)."""
+    if len(values) == 0:
+        return []
+    order = np.argsort(values)
+    v, w = values[order], weights[order]
+    cuts = np.flatnonzero(np.diff(v) > gap) + 1
+    out = []
+    total = w.sum()
+    for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(v)], strict=True):
+        share = w[a:b].sum() / total
+        if (share >= min_share and b - a >= 2) or (min_cells is not None and b - a >= min_cells):
+            cw = np.cumsum(w[a:b])
+            out.append(float(v[a:b][np.searchsorted(cw, cw[-1] / 2)]))
+    return out
+
+
+def peak_levels(values: np.ndarray, weights: np.ndarray, bin_m: float = 0.02,
+                min_share: float = 0.05) -> list[float]:
+    """Surface levels as the peaks of a weighted height histogram: treads stand out even when
+    riser cells fill the heights between them (where :func:`levels`' gaps disappear)."""
+    if len(values) == 0:
+        return []
+    lo = float(values.min())
+    idx = ((values - lo) / bin_m).astype(int)
+    hist = np.bincount(idx, weights=weights)
+    smooth = np.convolve(hist, [0.25, 0.5, 0.25], mode="same")
+    total = smooth.sum()
+    peaks = [i for i in range(len(smooth))
+             if smooth[i] >= min_share * total
+             and smooth[i] >= (smooth[i - 1] if i > 0 else 0)
+             and smooth[i] > (smooth[i + 1] if i + 1 < len(smooth) else 0)]
+    return [lo + (i + 0.5) * bin_m for i in peaks]
+
+
+def stairs_of(lv: list[float], p: FloorHazardParams,
+            hidden_first: bool = False) -> tuple[int, float] | None:
+    """Steps and rise when the levels (ordered away from the floor) form a flight.
+
+    A level may be hidden behind the tread in front of it, so the rises between the levels
+    seen must be whole multiples (within a fifth) of one rise in ``rise_min_m``..``rise_max_m``.
+    """
+    if len(lv) < 2:
+        return None
+    rises = np.abs(np.diff(np.r_[0.0, lv]))
+    single = rises[(rises >= p.rise_min_m) & (rises <= p.rise_max_m)]
+    if len(single) == 0:
+        return None
+    rise = float(np.median(single))
+    ratio = rises / rise
+    inner = ratio[1:]               # the first riser may be partly hidden: judge by the rest
+    if np.any(np.abs(inner - np.round(inner)) > 0.2) or np.any(np.round(inner) < 1):
+        return None
+    # the first riser may be partly hidden; with ``hidden_first`` (four levels or more) whole
+    # lower treads may be hidden behind something, so it may be a whole number of rises
+    if ratio[0] < 0.5 or (ratio[0] > 1.6 and not (
+            hidden_first and len(lv) >= 4 and abs(ratio[0] - round(ratio[0])) <= 0.3)):
+        return None
+    return int(round(abs(lv[-1]) / rise)), rise
+
+
+@dataclass(frozen=True)
+class Flight:
+    """A flight of stairs read from its profile: ``steps``, the median ``rise`` (metres), the
+    distance along the profile of its ``first_riser``, the height of its ``top`` tread."""
+
+    steps: int
+    rise: float
+    first_riser: float
+    top: float
+
+
+def profile_levels(s: np.ndarray, z: np.ndarray, bin_m: float = 0.02, flat_m: float = 0.025,
+                   min_n: int = 4, same_m: float = 0.03) -> list[tuple[float, float, int, bool,
+                                                                        bool]]:
+    """The surfaces along a profile: returns at distance ``s`` and height ``z``, binned every
+    ``bin_m``; a bin whose middle half of heights spreads less than ``flat_m`` is a tread (its
+    median), any other a riser or clutter (its top, the 90th percentile). Neighbouring bins of
+    alike level are one surface.
+
+    Returns:
+        ``(start, level, bins, flat, gap_before)`` per surface, nearest first: where it starts,
+        its median level, how many bins, whether any bin is flat, and whether empty bins come
+        before it (a riser seen from below, its tread hidden).
+    """
+    if len(s) == 0:
+        return []
+    s0 = float(s.min())
+    b = np.floor((s - s0) / bin_m).astype(np.int64)
+    order = np.lexsort((z, b))
+    b, zs = b[order], z[order]
+    starts = np.flatnonzero(np.r_[True, b[1:] != b[:-1]])
+    n = np.diff(np.r_[starts, len(b)])
+
+    def q(f: float) -> np.ndarray:
+        return zs[starts + np.minimum((n * f).astype(np.int64), n - 1)]
+
+    keep = n >= min_n
+    if not keep.any():
+        return []
+    bins = b[starts][keep]
+    flat = ((q(0.75) - q(0.25)) < flat_m)[keep]
+    lvl = np.where(flat, q(0.5)[keep], q(0.9)[keep])
+    new = np.r_[True, (np.diff(bins) > 1) | (np.abs(np.diff(lvl)) >= same_m)]
+    gid = np.cumsum(new) - 1
+    first = np.flatnonzero(new)
+    count = np.bincount(gid)
+    med = np.array([np.median(lvl[gid == g]) for g in range(len(first))])
+    anyflat = np.bincount(gid, weights=flat.astype(float)) > 0
+    gap = np.r_[True, np.diff(bins)[first[1:] - 1] > 1]
+    return [(s0 + float(bins[i]) * bin_m, float(m), int(c), bool(f), bool(g))
+            for i, m, c, f, g in zip(first, med, count, anyflat, gap, strict=True)]
+
+
+def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardParams,
+           same_m: float = 0.03, consistent: float = 0.35) -> Flight | None:
+    """The longest flight of consistent riser and tread pairs in a profile, or None.
+
+    From a tread one rise above the local floor, each next step must rise
+    ``rise_min_m``..``rise_max_m`` over a run of ``run_min_m``..``run_max_m`` and, from the
+    third, stay within ``consistent`` (a share) of the median rise and run so far. A step
+    needs its tread seen (two flat bins), except from the third on, where a riser alone will
+    do (treads at or above the sensor's eye hide and only their risers show). What breaks
+    the pattern (edge points, a rail, clutter) is passed over; no step within a run's length
+    ends the flight, so the background above the top tread adds nothing.
+    """
+    ev = profile_levels(s, z, same_m=same_m)
+    best: Flight | None = None
+    for i, (s0, l0, nb0, f0, _) in enumerate(ev):
+        floor = next((e[1] for e in ev[:i][::-1] if abs(e[1]) < same_m), 0.0)
+        if not (f0 and nb0 >= 2 and p.rise_min_m <= l0 - floor <= p.rise_max_m):
+            continue
+        # risers where the surfaces change level (midway across what hides the change)
+        at, rises, cur, cur_end = [s0], [l0 - floor], l0, s0 + nb0 * 0.02
+        for s1, l1, nb1, f1, _ in ev[i + 1:]:
+            if abs(l1 - cur) < same_m:
+                cur_end = max(cur_end, s1 + nb1 * 0.02)
+                continue
+            seen = f1 and nb1 >= 2
+            # a tread seen starts past its riser, by what hides the change; a riser alone
+            # (its tread hidden at or above the sensor's eye) is where it starts
+            riser = (cur_end + s1) / 2.0 if seen else s1
+            r, run = l1 - cur, riser - at[-1]
+            hidden = not seen and len(rises) >= 2
+            # the first tread's near edge may hide behind the floor's cells: no least run
+            ok = (p.rise_min_m <= r <= p.rise_max_m and run <= p.run_max_m
+                  and (len(at) == 1 or run >= p.run_min_m) and (seen or hidden))
+            if ok and len(rises) >= 2:
+                mr = float(np.median(rises))
+                ok = abs(r - mr) <= consistent * mr
+                if ok and len(at) >= 4:
+                    mrun = float(np.median(np.diff(at[1:])))
+                    ok = abs(run - mrun) <= consistent * 1.3 * mrun
+            if ok:
+                at.append(riser)
+                rises.append(r)
+                cur, cur_end = l1, s1 + nb1 * 0.02
+            elif s1 - at[-1] > p.run_max_m:
+                break
+        if best is None or len(at) > best.steps:
+            best = Flight(len(at), float(np.median(rises)), at[0], cur)
+    return best
+
+
+def region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
+                    inside: np.ndarray, keep: np.ndarray,
+                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """The returns over a region's cells as a profile up the flight: distance along its
+    uphill direction (a plane fitted to the returns; the line of sight to the region's
+    nearest cell when they are level) and height, within ``half_width_m`` of the line
+    through the region's middle."""
+    gx, gy = spec.centers()
+    d = np.hypot(gx, gy)
+    r, c = np.unravel_index(np.argmin(np.where(region, d, np.inf)), region.shape)
+    axis = np.array([gx[r, c], gy[r, c]]) / max(float(d[r, c]), 1e-9)
+    sel = inside & keep & region.ravel()[np.where(inside, flat, 0)]
+    xy, z = pts[sel, :2], pts[sel, 2]
+    if len(xy) < 20:
+        return np.zeros(0), np.zeros(0)
+    middle = xy.mean(axis=0)
+    coef = np.linalg.lstsq(np.c_[xy - middle, np.ones(len(xy))], z, rcond=None)[0]
+    if np.hypot(coef[0], coef[1]) > 0.05:             # steeper than 1 in 20: a flight's way
+        axis = coef[:2] / np.hypot(coef[0], coef[1])
+    rel = xy - middle
+    near = np.abs(rel @ np.array([-axis[1], axis[0]])) < half_width_m
+    return rel[near] @ axis, z[near]
+
+
+def edge_cells(region: np.ndarray, walkable: np.ndarray, spec,
+                cells_grid: np.ndarray | None = None) -> np.ndarray:
+    """The unknown cells between the user's floor and a lower region: where the floor ends.
+
+    Along the line from the user to each of the region's nearest cells, the cells after the
+    last walkable one belong to the hazard, so that its nearest point is the floor's edge.
+    """
+    if cells_grid is None:
+        cells_grid = np.where(walkable, WALKABLE, UNKNOWN).astype(np.uint8)
+    cells = np.argwhere(region)
+    gx, gy = spec.centers()
+    d = np.hypot(gx[region], gy[region])
+    near = cells[np.argsort(d)[: max(1, min(len(d), 12))]]
+    out = []
+    res = spec.resolution
+    for r, c in near:
+        x, y = gx[r, c], gy[r, c]
+        dist = float(np.hypot(x, y))
+        t = np.linspace(0.0, 1.0, max(2, int(dist / (res / 2))))
+        rr = np.floor((y * t - spec.origin[1]) / res).astype(int)
+        cc = np.floor((x * t - spec.origin[0]) / res).astype(int)
+        ok = (rr >= 0) & (rr < spec.shape[0]) & (cc >= 0) & (cc < spec.shape[1])
+        rr, cc = rr[ok], cc[ok]
+        # back from the region toward the user, over unknown cells only: an obstacle or the
+        # floor on the way ends the edge's shadow
+        unknown = cells_grid[rr, cc] == UNKNOWN
+        stop = np.flatnonzero(~unknown[:-1])
+        if len(stop) == 0 or not walkable[rr[stop[-1]], cc[stop[-1]]]:
+            continue
+        last = int(stop[-1])
+        seg = np.stack([rr[last + 1:], cc[last + 1:]], axis=1)
+        if len(seg):
+            out.append(seg)
+    return np.unique(np.concatenate(out), axis=0) if out else np.zeros((0, 2), dtype=int)
+
+
+def touching(region: np.ndarray, target: np.ndarray) -> bool:
+    """Whether a region of cells touches (8-neighbours) any target cell."""
+    return bool((grow(region, 1) & target).any())
+
+
+def down_type(height: float, p: FloorHazardParams) -> HazardType:
+    """A step down up to ``max_step_up_m`` deep, deeper a drop-off."""
+    return "step_down" if abs(height) <= p.max_step_up_m else "drop_off"
+
+
+def shifted(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
+    """``a`` read at each cell's neighbour ``(row + dr, col + dc)`` (``fill`` off the grid)."""
+    rows, cols = a.shape
+    out = np.full(a.shape, fill, dtype=np.result_type(a.dtype, type(fill)))
+    out[max(-dr, 0):rows - max(dr, 0), max(-dc, 0):cols - max(dc, 0)] = \
+        a[max(dr, 0):rows + min(dr, 0), max(dc, 0):cols + min(dc, 0)]
+    return out

@@ -1,0 +1,164 @@
+"""Kerbs and steps of real ground, measured across their edges from the local ground on each
+side, and the test that tells a tilted road's lower part (a slope) from a step."""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any
+
+import numpy as np
+
+from app.analysis.grid import WALKABLE
+from app.analysis.result import Analysis
+from app.understanding.floorlevels import FloorHazard, shifted
+from app.understanding.params import FloorHazardParams
+from app.understanding.regions import cell_stats, components, grow
+
+
+def find_kerbs(a: Analysis, p: FloorHazardParams, flat: np.ndarray, inside: np.ndarray,
+           h: np.ndarray) -> list[FloorHazard]:
+    """Kerbs and steps of real ground, measured across their edge from the local ground on
+    each side (a tilted road or pavement, not the floor plane): for every cell and each of
+    four directions, the returns of the two cells before it and of two cells beyond the
+    next must each lie flat (within ``kerb_side_sd_m``); their mean heights then differ by the
+    kerb's height. A slope changes little across a cell and makes no such edge.
+    """
+    spec = a.grid.spec
+    size = spec.shape[0] * spec.shape[1]
+    near_ground = inside & (np.abs(h) < 0.5)
+    n, mean, sd = cell_stats(flat[near_ground], h[near_ground], size)
+    n = n.reshape(spec.shape)
+    s1 = np.nan_to_num(mean * n.ravel()).reshape(spec.shape)
+    s2 = np.nan_to_num((sd * sd + mean * mean) * n.ravel()).reshape(spec.shape)
+    g = mean.reshape(spec.shape)
+    gx, gy = spec.centers()
+    dist = np.hypot(gx, gy)
+    sensor_h = float(a.floor.offset)
+    # where the ground is seen densely (most cells around hold returns) a gap is a shadow;
+    # where it is seen in rings (a lidar far off) gaps are the rings' own
+    seen = (n > 0).astype(float)
+    dense = sum(shifted(seen, dr, dc, 0.0) for dr in range(-2, 3) for dc in range(-2, 3)) \
+        >= 0.5 * 25
+    side_cells = max(1, int(round(p.kerb_side_m / spec.resolution)))
+    edges = np.zeros(spec.shape, dtype=bool)
+    jump = np.full(spec.shape, np.nan)
+
+    cache: dict[tuple[int, int, int, int], np.ndarray] = {}
+
+    def at(which: int, dr: int, dc: int, k: int) -> np.ndarray:
+        key = (which, dr, dc, k)
+        if key not in cache:
+            src, fill = ((n, 0.0), (s1, 0.0), (s2, 0.0), (g, np.nan))[which]
+            cache[key] = shifted(src, k * dr, k * dc, fill)
+        return cache[key]
+
+    def side(dr: int, dc: int, ks: range) -> tuple[Any, Any, Any]:   # three arrays
+        nn = sum(at(0, dr, dc, k) for k in ks)
+        ss = sum(at(1, dr, dc, k) for k in ks)
+        qq = sum(at(2, dr, dc, k) for k in ks)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m = ss / nn
+            return nn, m, np.sqrt(np.maximum(qq / nn - m * m, 0.0))
+
+    for (dr, dc), gap, far in itertools.product(((0, 1), (1, 0), (1, 1), (1, -1)),
+                                                 range(p.kerb_shadow_cells + 1), (True, False)):
+        # the lower side may lie in the step's shadow for a few cells: skip them
+        ga, gb = (0, gap) if far else (gap, 0)
+        away = np.sign(dr * gy + dc * gx)              # +1 where the direction leads away
+        a0, a1 = -side_cells + 1 - ga, -ga             # side A: cells a0..a1
+        b0, b1 = 2 + gb, side_cells + 1 + gb           # side B: cells b0..b1
+        na, ma, va = side(dr, dc, range(a0, a1 + 1))
+        nb, mb, vb = side(dr, dc, range(b0, b1 + 1))
+        # beyond each side, what is seen stays at that side's level: a slope (or a lidar's
+        # rings on it, seen across the gaps between them) keeps changing
+        nc, mc, _ = side(dr, dc, range(b1 + 1, b1 + 1 + p.kerb_beyond_cells))
+        nd, md, _ = side(dr, dc, range(a0 - p.kerb_beyond_cells, a0))
+        # what lies between is unseen (a shadow), or is the one cell of the step's face
+        between = sum((at(0, dr, dc, k) for k in range(a1 + 1, b0)), np.zeros(spec.shape))
+        mid_n, mid_m = at(0, dr, dc, 1), at(3, dr, dc, 1)
+        mid_sd = np.sqrt(np.maximum(np.nan_to_num(at(2, dr, dc, 1) / np.maximum(mid_n, 1)
+                                                  - mid_m * mid_m), 0.0))
+        with np.errstate(invalid="ignore"):
+            j = mb - ma
+            # each side's own tilt, carried across the edge: a slope explains its change
+            tilt = (np.nan_to_num(at(3, dr, dc, a1) - at(3, dr, dc, a0))
+                    + np.nan_to_num(at(3, dr, dc, b1) - at(3, dr, dc, b0)))
+            carried = tilt / 2.0 / max(side_cells - 1, 1) * (b0 + b1 - a0 - a1) / 2.0
+            good = ((na >= 2) & (nb >= 2) & (va < p.kerb_side_sd_m) & (vb < p.kerb_side_sd_m)
+
+                    & ((nc == 0) | (np.abs(mc - mb) < 0.35 * np.abs(j)))
+                    & ((nd == 0) | (np.abs(md - ma) < 0.35 * np.abs(j)))
+                    & (np.abs(j) >= p.min_step_m) & (np.abs(j) <= p.max_step_up_m)
+                    & (np.abs(carried) < 0.5 * np.abs(j))
+                    & ((between == 0) | (gap == 0)))
+            if gap > p.kerb_gap_cells:
+                # across a wider unseen stretch only a shadow: behind a step down, on its
+                # far, lower side, about as long as the step casts it from the sensor's
+                # height (a wider gap, say between a lidar's rings, shows no step)
+                cast = dist * np.abs(j) / np.maximum(sensor_h - np.abs(j), 0.1)
+                good &= (j * away < 0) & (gap * spec.resolution <= 1.5 * cast
+                                          + spec.resolution) & dense
+            if gap == 0:
+                # sharp: the one cell between is unseen, holds the face (its returns spread
+                # over the rise) or lies at one side's level; a slope's lies halfway, flat
+                level = np.minimum(np.abs(mid_m - ma), np.abs(mid_m - mb))
+                good &= ((mid_n == 0) | (mid_sd >= 0.25 * np.abs(j))
+                         | (np.nan_to_num(level, nan=0.0) <= 0.25 * np.abs(j)))
+        # the edge is the cell beside the higher side; its height is signed going away
+        # from the user
+        k = np.where(j > 0, 1 + gb, -ga)
+        for kk in np.unique(k[good]) if good.any() else []:
+            sel = good & (k == kk)
+            mid = shifted(sel, -int(kk) * dr, -int(kk) * dc, False).astype(bool)
+            signed = shifted(np.where(sel, j * away, np.nan), -int(kk) * dr, -int(kk) * dc,
+                              np.nan)
+            jump = np.where(mid & ~edges, signed, jump)
+            edges |= mid
+    edges &= dist <= p.kerb_range_m
+    labels, count = components(edges, diagonal=True)
+    out = []
+    walkable = a.grid.cells == WALKABLE
+    sizes = np.bincount(labels[labels >= 0], minlength=count)
+    for lab in np.flatnonzero(sizes >= p.kerb_min_cells):
+        region = labels == lab
+        rc = np.argwhere(region).astype(float)
+        spread = np.sqrt(np.linalg.eigvalsh(np.cov((rc - rc.mean(axis=0)).T)))
+        if spread[0] > p.kerb_width_cells or spread[1] * 3.5 < p.kerb_min_cells:
+            continue                        # a kerb is a line at least kerb_min_cells long
+        if np.mean(n[region] > 0) < p.kerb_seen_share:
+            continue                        # measured across unseen ground: no edge seen
+        js = jump[region]
+        js = js[np.isfinite(js)]
+        up, down = int((js > 0).sum()), int((js < 0).sum())
+        if max(up, down) < 0.8 * len(js):
+            continue                        # rises and falls mixed: rough ground, no kerb
+        height = float(np.median(js[js > 0] if up > down else js[js < 0]))
+        if np.subtract(*np.percentile(np.abs(js), [75, 25])) > 0.03:
+            continue                        # no one height along it
+        # its cells: the edge off the walkable floor (the face, the shadow), so that the map
+        # keeps the pavement up to it walkable
+        off = region & ~walkable
+        cells = np.argwhere(off if off.sum() >= 3 else region)
+        out.append(FloorHazard("step_up" if height > 0 else "step_down", cells, height,
+                               {"kerb": True}))
+    return out
+
+
+def is_slope(a: Analysis, f: FloorHazard, walkable: np.ndarray, flat: np.ndarray,
+              inside: np.ndarray, h: np.ndarray, p: FloorHazardParams) -> bool:
+    """Whether a step found against the floor plane is the ground's own slope: across the
+    region's edge, the local ground on its two sides (seen within two cells) differs by less
+    than ``min_step_m`` / 2. Where the edge cannot be measured (the lower side hidden) it is
+    kept: a missed drop is the worst error there is."""
+    spec = a.grid.spec
+    near = inside & (np.abs(h) < 0.5)
+    n, mean, _ = cell_stats(flat[near], h[near], spec.shape[0] * spec.shape[1])
+    seen = (n >= 2).reshape(spec.shape)
+    g = mean.reshape(spec.shape)
+    mask = np.zeros(spec.shape, dtype=bool)
+    mask[f.cells[:, 0], f.cells[:, 1]] = True
+    inner = mask & ~walkable & grow(walkable, 2) & seen
+    outer = walkable & grow(mask & ~walkable, 2) & seen
+    if inner.sum() < 3 or outer.sum() < 3:
+        return False
+    return bool(abs(float(np.median(g[inner]) - np.median(g[outer]))) < p.min_step_m / 2)
