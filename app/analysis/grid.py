@@ -131,17 +131,19 @@ def _masks(h: np.ndarray, cfg: AnalysisConfig) -> list[tuple[int, np.ndarray]]:
     return [(layer, code == band) for band, layer in enumerate(BAND_LAYER)]
 
 
-def layer_counts(user_points: np.ndarray, spec: GridSpec,
-                 cfg: AnalysisConfig) -> tuple[np.ndarray, int]:
+def layer_counts(user_points: np.ndarray, spec: GridSpec, cfg: AnalysisConfig,
+                 cells: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, int]:
     """Points per cell of each layer of :data:`LAYERS`, ``(4, rows, columns)``, counted in one
-    ``bincount``, and how many points fell inside the grid."""
+    ``bincount``, and how many points fell inside the grid.
+
+    ``cells``: the points' ``spec.cells`` when already known (not computed again)."""
     size = spec.shape[0] * spec.shape[1]
     x, y, h = np.ascontiguousarray(user_points.T)
-    flat, inside = spec.cells_of(x, y)
+    flat, inside = spec.cells_of(x, y) if cells is None else cells
     bands = _bands(h, cfg)
     if bands[0][0] < 0:
         code = bands[0][1]
-        code[~inside] = 4
+        code[~inside] = 4       # a fresh array: the shared ``inside`` is not changed
         key = code.astype(np.int64)
         key *= size
         key += flat
@@ -153,18 +155,21 @@ def layer_counts(user_points: np.ndarray, spec: GridSpec,
     return counts, int(np.count_nonzero(inside))
 
 
-def project(user_points: np.ndarray, cfg: AnalysisConfig) -> FloorGrid:
+def project(user_points: np.ndarray, cfg: AnalysisConfig,
+            cells: tuple[np.ndarray, np.ndarray] | None = None) -> FloorGrid:
     """Project user-frame points to the floor map.
 
     Args:
         user_points: ``(N, 3)`` points in the user frame (z above the floor).
         cfg: heights and cell size.
+        cells: the points' cells in ``GridSpec.around_user(cfg)`` (``spec.cells``) when the
+            caller has them already.
 
     Returns:
         The :class:`FloorGrid`.
     """
     spec = GridSpec.around_user(cfg)
-    counts, _ = layer_counts(user_points, spec, cfg)
+    counts, _ = layer_counts(user_points, spec, cfg, cells)
     floor, obstacle, below, low = (np.ascontiguousarray(c) for c in counts)
     cells = np.full(spec.shape, UNKNOWN, dtype=np.uint8)
     cells[floor > 0] = WALKABLE

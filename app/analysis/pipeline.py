@@ -27,7 +27,7 @@ from app.analysis.floor import (
     up_hint,
     user_frame,
 )
-from app.analysis.grid import project
+from app.analysis.grid import GridSpec, project
 from app.analysis.planes import Plane, detect_planes
 from app.analysis.result import Analysis, Detector
 from app.analysis.voxel import voxel_downsample
@@ -144,9 +144,15 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
             plane_of[p.inliers] = k
         analysis.plane_of = plane_of
         # the map uses every return, not only the centroids: far floor is sparse
-        analysis.full_user_points = user_columns(frame, points)
+        full = analysis.full_user_points = user_columns(frame, points)
         analysis.context["full_sensor_points"] = points
-        analysis.grid = project(analysis.full_user_points, cfg)
+        # the cells of every return and of every centroid, once, for the map and detectors
+        spec = GridSpec.around_user(cfg)
+        analysis.full_cells = spec.cells_of(full[:, 0], full[:, 1])
+        up = analysis.user_points
+        analysis.cells = spec.cells_of(np.ascontiguousarray(up[:, 0]),
+                                       np.ascontiguousarray(up[:, 1]))
+        analysis.grid = project(full, cfg, analysis.full_cells)
     t = lap("projection", t)
 
     if frame is not None and floor is not None and analysis.user_points is not None and not fast:

@@ -84,15 +84,19 @@ class _CellIndex:
     """Points sorted by coarse cell, so that neighbours of any point can be drawn at once."""
 
     def __init__(self, points: np.ndarray, cell: float):
-        self.key, cells = voxel_keys(points, cell)
-        self.order, self.sorted_key = stable_order(self.key, cells)
+        key, cells = voxel_keys(points, cell)
+        self.idx, self.keys = stable_order(key, cells)
 
     def groups(self, alive: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For the alive points: their indices in cell order, and where each cell starts in
-        them and how many it holds (``starts``, ``sizes``, one a cell)."""
-        keep = alive[self.order]
-        idx = self.order[keep]
-        keys = self.sorted_key[keep]
+        them and how many it holds (``starts``, ``sizes``, one a cell).
+
+        ``alive`` may only lose points from one call to the next (each plane removes its
+        inliers): the points kept in cell order shrink with it, so each call costs in
+        proportion to what is left."""
+        keep = alive[self.idx]
+        idx = self.idx = self.idx[keep]
+        keys = self.keys = self.keys[keep]
         first = np.empty(len(idx), dtype=bool)
         first[:1] = True
         np.not_equal(keys[1:], keys[:-1], out=first[1:])
@@ -123,7 +127,7 @@ class _Scores:
         size = chunk * len(sample)
         if self._dist.size < size:
             self._dist = np.empty(size, dtype=np.float32)
-            self._near = np.empty(size, dtype=np.uint8)
+            self._near = np.empty(size, dtype=bool)
         columns = np.ascontiguousarray(sample.T)
         out = np.empty(len(normals), dtype=np.int64)
         for s in range(0, len(normals), chunk):
@@ -134,7 +138,10 @@ class _Scores:
             np.add(dist, offsets[s:e, None], out=dist)
             np.abs(dist, out=dist)
             np.less(dist, distance, out=near)
-            out[s:e] = near.sum(axis=1, dtype=np.int64)
+            # counted as bits: packed eight a byte and their set bits counted, twice as
+            # fast as summing the booleans
+            out[s:e] = np.bitwise_count(np.packbits(near, axis=1)).sum(axis=1,
+                                                                      dtype=np.int64)
         return out
 
 
@@ -203,7 +210,7 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
     n = len(points)
     alive = np.ones(n, dtype=bool) if candidates is None else candidates.copy()
     need = max(cfg.min_plane_points, int(cfg.min_plane_fraction * n), 3)
-    if alive.sum() < need:
+    if np.count_nonzero(alive) < need:
         return []
     # the refits on an evenly spaced subset, the inliers from every point
     step = max(1, -(-n // (FIT_SAMPLE_FACTOR * cfg.ransac_sample_points)))
@@ -215,10 +222,10 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
     planes: list[Plane] = []
     for k in range(cfg.max_planes):
         t0 = time.perf_counter()
-        if alive.sum() < need:
+        if np.count_nonzero(alive) < need:
             break
         sub_alive = alive[picked] if step > 1 else alive
-        if sub_alive.sum() < 3:
+        if np.count_nonzero(sub_alive) < 3:
             break
         if cells is not None:
             found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg,
@@ -231,7 +238,7 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
         # distances of every point (one product, no gather), the removed ones masked out
         inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)
         for _ in range(2):
-            if inl.sum() < 3:
+            if np.count_nonzero(inl) < 3:
                 break
             normal, offset = fit_plane(sub[inl])
             inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)

@@ -25,6 +25,12 @@ class Analysis:
 
     The detectors of scene understanding read the arrays (the downsampled cloud in the user
     frame, the plane each point belongs to, the floor map's layers) and add to ``model``.
+
+    ``cells`` and ``full_cells`` are the map cells of ``user_points`` and of
+    ``full_user_points``, computed once by the pipeline, exactly what
+    ``grid.spec.cells(pts[:, :2])`` gives for them: ``(flat, inside)``, the flat cell index
+    of each point (0 when outside the map) and whether it lies inside; the cells of a subset
+    ``sub`` of the points are ``flat[sub], inside[sub]``. Read-only: copy before changing.
     """
 
     model: dict[str, Any]
@@ -40,6 +46,8 @@ class Analysis:
     timings: dict[str, float] = field(default_factory=dict)
     full_user_points: np.ndarray | None = None
     context: dict[str, Any] = field(default_factory=dict)
+    cells: tuple[np.ndarray, np.ndarray] | None = None
+    full_cells: tuple[np.ndarray, np.ndarray] | None = None
 
 
 Detector = Callable[[Analysis, AnalysisConfig], None]

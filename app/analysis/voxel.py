@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-DENSE_CELLS_PER_POINT = 2
-"""A cloud whose bounding box holds at most this many voxels a point (a large scan of a room)
-is counted on the dense grid of that box, with no sort."""
+DENSE_CELLS_PER_POINT = 16
+"""A cloud whose bounding box holds at most this many voxels a point (a scan of a room: about
+10 at the default voxel) is grouped on the dense grid of that box, with no sort: a byte a
+voxel marks the occupied ones, so scanning the box costs less than sorting the keys up to
+about 30 voxels a point."""
 
 
 def voxel_keys(points: np.ndarray, size: float) -> tuple[np.ndarray, int]:
@@ -100,12 +102,15 @@ def voxel_downsample(points: np.ndarray, size: float) -> tuple[np.ndarray, np.nd
 
 def _dense(key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:
     """Each point's voxel rank and the points per occupied voxel, on the dense grid of
-    ``cells`` keys."""
-    counts = np.bincount(key, minlength=cells)
-    occupied = np.flatnonzero(counts)
-    lut = np.empty(cells, dtype=np.int64)
-    lut[occupied] = np.arange(len(occupied))
-    return lut[key], counts[occupied]
+    ``cells`` keys: the occupied voxels marked in a byte mask (an eighth of the memory of
+    counting on the grid), ranked, and the counts taken over the ranks."""
+    occupied = np.zeros(cells, dtype=bool)
+    occupied[key] = True
+    keys = np.flatnonzero(occupied)
+    lut = np.empty(cells, dtype=np.intp)
+    lut[keys] = np.arange(len(keys))
+    group = lut[key]
+    return group, np.bincount(group, minlength=len(keys))
 
 
 def _sorted(key: np.ndarray, cells: int) -> tuple[np.ndarray, np.ndarray]:

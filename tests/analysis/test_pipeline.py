@@ -136,3 +136,17 @@ def test_a_scanner_well_off_level_still_finds_its_floor(config, tilt):
     angle = np.degrees(np.arccos(np.clip(np.dot(model["floor"]["normal_sensor"], true_up), -1, 1)))
     assert angle < 1.0
     assert len(model["walls"]) >= 4
+
+
+def test_the_shared_cells_are_the_maps_cells_of_every_return_and_centroid(config):
+    a = analysis(scene_path("office"))
+    tol = config.analysis.floor_tolerance_m
+    spec = a.grid.spec
+    for pts, (flat, inside) in ((a.full_user_points, a.full_cells), (a.user_points, a.cells)):
+        want_flat, want_inside = spec.cells(np.asarray(pts)[:, :2])
+        assert np.array_equal(inside, want_inside) and np.array_equal(flat, want_flat)
+        assert 0.5 < inside.mean() <= 1.0 and flat[~inside].max(initial=0) == 0
+    floor = np.bincount(a.full_cells[0][a.full_cells[1]
+                                        & (np.abs(a.full_user_points[:, 2]) <= tol)],
+                        minlength=spec.shape[0] * spec.shape[1])
+    assert np.array_equal(floor.reshape(spec.shape), a.grid.floor)
