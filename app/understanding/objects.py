@@ -41,7 +41,8 @@ class Shape:
     above ``tall_part_m`` span (a headboard spans a bed's width at one end, a sofa's back
     its length); ``legs``: a top found joined to its legs; ``mid_cover`` how much of its
     length the returns between foot and top cover; ``table_top``: a table's or a desk's top
-    found, with the chairs against it split off."""
+    found, with the chairs against it split off; ``beside``: the class of what it was split
+    off (a bed: it stands beside its head)."""
 
     length: float
     width: float
@@ -62,6 +63,7 @@ class Shape:
     legs: bool = False
     mid_cover: float = 0.0
     table_top: bool = False
+    beside: str = ""
 
 
 def _pct(x: np.ndarray, qs: list[float], is_sorted: bool = False) -> np.ndarray:
@@ -232,6 +234,8 @@ def classify(s: Shape, planar: bool = False,
         return "table", 0.6           # a top on its legs, seen in pieces
     if s.table_top:                   # a top with chairs against it
         return ("desk", 0.55) if _desk_like(s) else ("table", 0.6)
+    if s.beside == "bed" and 0.3 <= H <= p.tall_part_m and L <= BESIDE_MAX_M:
+        return "nightstand", 0.5      # a small thing beside a bed's head
     if H >= 1.9 and (L <= 0.3 or (s.round and L <= 0.55)):
         return "pole", 0.8            # a post, a column up to the ceiling
     if 1.1 <= H <= 2.0 and 0.15 <= L <= 0.6 and s.mid_width <= 0.12:
@@ -321,11 +325,18 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
                 parts = _overhanging(members, shape, p, a)   # a sign on its pole
             if len(parts) == 1:
                 parts = _side_by_side(members, shape, p)     # shelves side by side
+            beside = ""
+            if len(parts) == 1:
+                parts = _beside_the_back(members, shape, p)  # a bed's night stands
+                if len(parts) > 1:
+                    beside = classify(shape_of(parts[0], tall_m=p.tall_part_m), p=p)[0]
             for part in parts:
                 part_shape = shape if part is members else \
                     shape_of(part, legs=part is parts[0] and shape.legs, tall_m=p.tall_part_m)
                 if table and part is parts[0]:
                     part_shape = replace(part_shape, table_top=True)
+                if beside and part is not parts[0]:
+                    part_shape = replace(part_shape, beside=beside)
                 item, hz = _object_item(part, part_shape, p, planar)
                 if item is not None:
                     items.append(item)
@@ -554,6 +565,65 @@ def _off_the_top(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndar
         if CHAIR_MIN_M <= _rectangle(q[:, :2])[1] <= CHAIR_MAX_M:
             out.append(q)
             taken |= sel
+    if not out or (~taken).sum() < MIN_POINTS:
+        return [members]
+    return [members[~taken], *out]
+
+
+BACK_MIN_M = 0.8             # a headboard or a sofa's back is this long at least ...
+BACK_THIN_M = 0.25           # ... this thin on the floor plan ...
+BACK_BODY_M = 0.2            # ... with the body this far to one side of it (its seat, its bed)
+BESIDE_GAP_M = 0.025         # what stands this far beyond the back's ends stands beside it ...
+BESIDE_MAX_M = 0.7           # ... when it is this long at most, either way, and lower
+BACK_COVER = 0.5             # the back's returns cover this share of its length (5 cm bins)
+
+
+def _beside_the_back(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.ndarray]:
+    """What stands beside the end of a bed's headboard or a sofa's back, joined to it on the
+    floor plan (night stands, a side table): the back is a long, thin line of returns above
+    ``tall_part_m`` with the body (the mattress, the seat) to one side of it, and nothing of
+    the bed or the sofa reaches beyond the back's two ends; what does (more than
+    ``BESIDE_GAP_M`` beyond one end), lower than the back, at most ``BESIDE_MAX_M`` long and
+    no farther than that from the back's line toward the body, is a thing of its own. The
+    back must be seen all along (``BACK_COVER``), or where it ends is not known.
+
+    Returns:
+        The bed's or the sofa's returns first, then each piece's (``[members]`` when nothing
+        stands beside it).
+    """
+    if not p.tall_part_m < s.height <= 1.2 or s.length < 2 * BACK_MIN_M \
+            or len(members) < 3 * MIN_POINTS:
+        return [members]
+    z = members[:, 2]
+    tall = z > p.tall_part_m
+    if tall.sum() < MIN_POINTS or tall.all():
+        return [members]
+    c, axis, u, v = _axes(members[tall, :2])
+    lo, hi = (float(e) for e in _pct(u, [0.5, 99.5]))
+    thin = float(np.subtract(*_pct(v, [98, 2])))
+    if hi - lo < BACK_MIN_M or thin > BACK_THIN_M:
+        return [members]
+    rel = members[:, :2] - c
+    along, across = rel @ axis, rel @ np.array([-axis[1], axis[0]])
+    if abs(float(np.mean(across[~tall]))) < BACK_BODY_M:
+        return [members]                     # no body to one side: a wall of boards
+    bins = np.unique(((along[tall] - lo) / CELL_M).astype(np.int64))
+    if len(bins) < BACK_COVER * (hi - lo) / CELL_M:
+        return [members]                     # seen in pieces: where it ends is not known
+    side = np.sign(np.mean(across[~tall]))
+    taken = np.zeros(len(members), dtype=bool)
+    out = []
+    for end in (along < lo - BESIDE_GAP_M, along > hi + BESIDE_GAP_M):
+        if end.sum() < MIN_POINTS:
+            continue
+        q = members[end]
+        off = across[end] * side             # how far from the back toward the body
+        if float(_pct(q[:, 2], [98])[0]) >= p.tall_part_m \
+                or float(np.ptp(along[end])) > BESIDE_MAX_M \
+                or float(off.min()) < -BACK_THIN_M or float(off.max()) > BESIDE_MAX_M:
+            continue                         # the rest of the bed, or something else
+        out.append(q)
+        taken |= end
     if not out or (~taken).sum() < MIN_POINTS:
         return [members]
     return [members[~taken], *out]

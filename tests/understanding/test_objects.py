@@ -303,3 +303,31 @@ def test_a_pole_beyond_the_map_is_found(config):
     far = [o for o in model["objects"] if o["distance"] > config.analysis.grid_radius_m]
     assert len(far) == 1 and far[0]["class"] == "pole", model["objects"]
     assert abs(far[0]["center"][0] - 14.0) < 0.3 and abs(far[0]["center"][1] - 0.5) < 0.3
+
+
+def _box(x0, x1, y0, y1, z0, z1, step=0.03):
+    """Returns on the top and the two faces toward -x and -y of a box."""
+    top = _slab(x0, x1, y0, y1, z1, step)
+    gy, gz = np.meshgrid(np.arange(y0, y1, step), np.arange(z0, z1, step))
+    front = np.column_stack([np.full(gy.size, x0), gy.ravel(), gz.ravel()])
+    return np.vstack([top, front])
+
+
+def test_a_night_stand_beside_a_beds_head_is_its_own_item(p):
+    # a bed along x, its headboard at x = 4 across y from -0.7 to 0.7, a night stand 5 cm
+    # beyond the headboard's end, at the wall
+    bed = np.vstack([_slab(2.0, 3.95, -0.7, 0.7, 0.5), _back(3.97, -0.7, 0.7, 0.3, 0.9)])
+    stand = _box(3.55, 3.95, 0.75, 1.2, 0.06, 0.55)
+    members = np.vstack([bed, stand])
+    s = ob.shape_of(members, tall_m=p.tall_part_m)
+    parts = ob._beside_the_back(members, s, p)
+    assert len(parts) == 2 and len(parts[0]) == len(bed) and len(parts[1]) == len(stand)
+    split = replace(ob.shape_of(parts[1], tall_m=p.tall_part_m), beside="bed")
+    assert ob.classify(split, p=p)[0] == "nightstand"
+    assert ob.classify(ob.shape_of(parts[0], tall_m=p.tall_part_m), p=p)[0] == "bed"
+    # the bed alone: nothing beside it
+    assert len(ob._beside_the_back(bed, ob.shape_of(bed, tall_m=p.tall_part_m), p)) == 1
+    # what reaches from the back's end as far as the bed itself is more bed (its headboard
+    # hidden there), not a night stand
+    longer = np.vstack([bed, _slab(2.0, 3.95, 0.75, 1.2, 0.5)])
+    assert len(ob._beside_the_back(longer, ob.shape_of(longer, tall_m=p.tall_part_m), p)) == 1
