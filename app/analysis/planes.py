@@ -32,6 +32,12 @@ points there, and its fit is as good as on all of them); every point then goes t
 it lies within ``ransac_distance_m`` of. The hypotheses are drawn and scored as without it."""
 
 
+PRESCREEN_STEP = 4
+"""RANSAC's hypotheses are first scored on every this-many-th point of the sample ..."""
+PRESCREEN_KEEP = 25
+"""... and this many of the best of them on the whole sample (see :meth:`_Scores.best`)."""
+
+
 @dataclass(frozen=True)
 class Plane:
     """One detected plane.
@@ -95,8 +101,8 @@ class _CellIndex:
         inliers): the points kept in cell order shrink with it, so each call costs in
         proportion to what is left."""
         keep = alive[self.idx]
-        idx = self.idx = self.idx[keep]
-        keys = self.keys = self.keys[keep]
+        idx = self.idx = np.compress(keep, self.idx)
+        keys = self.keys = np.compress(keep, self.keys)
         first = np.empty(len(idx), dtype=bool)
         first[:1] = True
         np.not_equal(keys[1:], keys[:-1], out=first[1:])
@@ -119,6 +125,21 @@ class _Scores:
     def __init__(self) -> None:
         self._dist = np.empty(0, dtype=np.float32)
         self._near = np.empty(0, dtype=bool)
+
+    def best(self, normals: np.ndarray, offsets: np.ndarray, sample: np.ndarray,
+             distance: np.float32) -> int:
+        """The hypothesis with the most ``sample`` points within ``distance`` (the first of
+        equals), screened: every hypothesis is scored on every PRESCREEN_STEP-th sample
+        point, and only the PRESCREEN_KEEP best of them on the whole sample (a third of the
+        work of scoring all on all; a plane's share of a quarter of the sample ranks it as
+        its share of the whole does, so the winner is the same but for near ties)."""
+        if len(normals) <= PRESCREEN_KEEP or len(sample) < PRESCREEN_STEP * 250:
+            return int(np.argmax(self.score(normals, offsets, sample, distance)))
+        first = self.score(normals, offsets, sample[::PRESCREEN_STEP], distance)
+        # the best on the subset, the first of equals, back in the hypotheses' order
+        keep = np.sort(np.argsort(-first, kind="stable")[:PRESCREEN_KEEP])
+        score = self.score(normals[keep], offsets[keep], sample, distance)
+        return int(keep[np.argmax(score)])
 
     def score(self, normals: np.ndarray, offsets: np.ndarray, sample: np.ndarray,
               distance: np.float32) -> np.ndarray:
@@ -165,9 +186,8 @@ def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
     normals = normals[good] / norm[good, None]
     offsets = -np.einsum("ij,ij->i", normals, a[good])
     sample = points[idx[_subset(m, cfg.ransac_sample_points)]].astype(np.float32)
-    score = work.score(normals.astype(np.float32), offsets.astype(np.float32), sample,
-                       np.float32(cfg.ransac_distance_m))
-    best = int(np.argmax(score))
+    best = work.best(normals.astype(np.float32), offsets.astype(np.float32), sample,
+                     np.float32(cfg.ransac_distance_m))
     return normals[best], float(offsets[best])
 
 
@@ -215,17 +235,16 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
     # the refits on an evenly spaced subset, the inliers from every point
     step = max(1, -(-n // (FIT_SAMPLE_FACTOR * cfg.ransac_sample_points)))
     picked = np.arange(0, n, step)
-    sub = points[picked] if step > 1 else points
+    live = _Live(points, np.flatnonzero(alive))
+    # the refit subset's live points; with no subset, the live points themselves
+    sub = _Live(points, picked[alive[picked]]) if step > 1 else live
     cells = _CellIndex(points, max(0.3, 8 * cfg.voxel_size_m)) \
         if cfg.ransac_method == "local" else None
     work = _Scores()
     planes: list[Plane] = []
     for k in range(cfg.max_planes):
         t0 = time.perf_counter()
-        if np.count_nonzero(alive) < need:
-            break
-        sub_alive = alive[picked] if step > 1 else alive
-        if np.count_nonzero(sub_alive) < 3:
+        if len(live.idx) < need or len(sub.idx) < 3:
             break
         if cells is not None:
             found = _best_local(points, cells, alive, np.random.default_rng(seed + k), cfg,
@@ -235,30 +254,48 @@ def detect_planes(points: np.ndarray, cfg: AnalysisConfig, seed: int,
         if found is None:
             break
         normal, offset = found
-        # distances of every point (one product, no gather), the removed ones masked out
-        inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)
+        inl = sub.near(normal, offset, cfg.ransac_distance_m)
         for _ in range(2):
             if np.count_nonzero(inl) < 3:
                 break
-            normal, offset = fit_plane(sub[inl])
-            inl = _near_plane(sub, normal, offset, cfg.ransac_distance_m, sub_alive)
-        members = np.flatnonzero(inl) if step == 1 else \
-            np.flatnonzero(_near_plane(points, normal, offset, cfg.ransac_distance_m, alive))
+            normal, offset = fit_plane(np.compress(inl, sub.points, axis=0))
+            inl = sub.near(normal, offset, cfg.ransac_distance_m)
+        near = inl if sub is live else live.near(normal, offset, cfg.ransac_distance_m)
+        members = np.compress(near, live.idx)
         if len(members) < need:
             break
         alive[members] = False
+        live.drop(near)
+        if sub is not live:
+            sub.drop(~alive[sub.idx])
         planes.append(Plane(normal, offset, members, (time.perf_counter() - t0) * 1000.0))
         if done is not None and done(planes):
             break
     return planes
 
 
-def _near_plane(points: np.ndarray, normal: np.ndarray, offset: float, distance: float,
-                alive: np.ndarray) -> np.ndarray:
-    """Which alive points lie within ``distance`` of the plane."""
-    d = points @ normal
-    d += offset
-    np.abs(d, out=d)
-    inl = d < distance
-    inl &= alive
-    return inl
+class _Live:
+    """The points not yet given to a plane (``idx``, ascending and unique, and their
+    coordinates, a compact copy): each plane's distances are computed over what is left
+    only, so the later planes cost less than the first."""
+
+    def __init__(self, points: np.ndarray, idx: np.ndarray):
+        self.idx = idx
+        # never changed in place: all the points are used as they are (np.take: several
+        # times faster than indexing)
+        self.points = points if len(idx) == len(points) else np.take(points, idx, axis=0)
+
+    def near(self, normal: np.ndarray, offset: float, distance: float) -> np.ndarray:
+        """Which of the points lie within ``distance`` of the plane."""
+        d = self.points @ normal
+        d += offset
+        np.abs(d, out=d)
+        return d < distance
+
+    def drop(self, gone: np.ndarray) -> None:
+        """Forget the points of the boolean mask ``gone``."""
+        keep = ~gone
+        # np.compress: several times faster than indexing with the mask
+        self.idx = np.compress(keep, self.idx)
+        self.points = np.compress(keep, self.points, axis=0)
+

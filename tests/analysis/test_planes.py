@@ -77,3 +77,32 @@ def test_detect_planes_segments_only_the_candidates() -> None:
     planes = detect_planes(pts, cfg, cfg.seed, candidates=below)
     assert planes and all(below[p.inliers].all() for p in planes)
     assert abs(abs(planes[0].offset) - 1.2) < 0.01
+
+
+def test_the_screened_best_hypothesis_scores_as_the_best_of_all() -> None:
+    rng = np.random.default_rng(6)
+    sample = _box(rng)[:4000].astype(np.float32)
+    # hypotheses through triples of sample points: many on a face, most across faces
+    tri = sample[rng.integers(0, len(sample), (250, 3))].astype(np.float64)
+    normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    offsets = -np.einsum("ij,ij->i", normals, tri[:, 0])
+    n32, o32, dist = normals.astype(np.float32), offsets.astype(np.float32), np.float32(0.03)
+    work = _Scores()
+    full = work.score(n32, o32, sample, dist)
+    best = work.best(n32, o32, sample, dist)
+    assert full[best] >= 0.97 * full.max() and full.max() > 10 * np.median(full)
+    # a few hypotheses are all scored on the whole sample: the first of the best
+    assert work.best(n32[:20], o32[:20], sample, dist) == int(np.argmax(full[:20]))
+
+
+def test_each_plane_holds_every_point_left_near_it_when_refit_on_a_subset() -> None:
+    cfg = load_config().analysis
+    pts = np.concatenate([_box(np.random.default_rng(k)) for k in (7, 8)])   # 30,000 points
+    planes = detect_planes(pts, cfg, cfg.seed)
+    left = np.ones(len(pts), dtype=bool)
+    for p in planes:
+        near = np.abs(pts @ p.normal + p.offset) < cfg.ransac_distance_m
+        assert np.array_equal(p.inliers, np.flatnonzero(near & left))
+        left[p.inliers] = False
+    assert len(planes) == 4
