@@ -27,6 +27,8 @@ BIN_M = 0.05
 DENSE = 0.6                 # share of wall seen on each side of an opening
 DOOR_TOP_M = 1.8
 FACE_FIT_M = 0.025          # the face is refit on the returns this close to its first fit
+LEAF_HIGH_M = 1.5           # an open leaf turned into the room is seen above this height
+REVEAL_M = 0.3              # a jamb's reveal lies this deep behind the face at most
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -42,26 +44,34 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     pts = a.user_points
     assert pts is not None                      # the pipeline sets it before detectors
     zbuf = zbuffer(a)
-    p = detector_params(cfg).openings
-    xy, z_all = np.ascontiguousarray(pts[:, :2]), pts[:, 2]
+    p = _params(a, cfg)
+    # every wall's signed distances and positions along it from one product over the cloud
+    lines = np.array([[*w.normal, *w.direction] for w in a.walls]).reshape(-1, 2)
+    ds = lines @ np.ascontiguousarray(pts[:, :2].T) if len(lines) else np.zeros((0, len(pts)))
+    z_all = np.ascontiguousarray(pts[:, 2])
+    # off the wall's face, only what stands between 0.1 and 2.5 metres high tells anything
+    # (a leaf, furniture before it, the room beyond): not the floor or the ceiling
+    standing = (z_all > 0.1) & (z_all < 2.5)
     for k, w in enumerate(a.walls):
-        d_all = xy @ w.normal + w.offset
-        s_all = xy @ w.direction
-        abs_d = np.abs(d_all)
-        near = abs_d < 2.5                   # the returns a wall's openings are told from
+        d_all = ds[2 * k] + w.offset
+        abs_all = np.abs(d_all)
+        within = abs_all < 2.5               # the returns a wall's openings are told from
+        s_min = float(np.min(ds[2 * k + 1], where=within, initial=np.inf))
+        s_max = float(np.max(ds[2 * k + 1], where=within, initial=-np.inf))
+        # taken out once: all the tests below but the beams' crossings look at these only
+        near = np.flatnonzero((abs_all < 0.2) | (within & standing))
+        s_near, d_near, z_near = ds[2 * k + 1][near], d_all[near], z_all[near]
+        abs_d = np.abs(d_near)
         # measure from the face itself: the fitted line may lean toward a recessed door's
         # leaf, and a real wall bends by a few centimetres
         on = abs_d < 0.12
-        face = _face_fit(s_all[on], d_all[on], z_all[on], p,
-                         float(np.min(s_all, where=near, initial=np.inf)),
-                         float(np.max(s_all, where=near, initial=-np.inf)))
+        face = _face_fit(s_near[on], d_near[on], z_near[on], p, s_min, s_max)
+        rel = d_near - face(s_near)          # from the face, not the fitted line
         lo, hi = w.s0 - 1.0, w.s1 + 1.0      # an opening may reach past the seen ends
         # the face lies within 12 cm of the line: the tests below, all within 1.3 metres of
         # it, need only the returns within 1.45 metres (and 0.2 the face's own spread)
-        work = (abs_d < 1.45) & (s_all >= lo) & (s_all <= hi)
-        s, z = s_all[work], z_all[work]
-        d = d_all[work] - face(s)
-        fp = abs_d < 0.2
+        work = (abs_d < 1.45) & (s_near >= lo) & (s_near <= hi)
+        s, z, d = s_near[work], z_near[work], rel[work]
         nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
         col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
         # a (column, height) bin is wall when its returns lie, on average, on the wall's face
@@ -71,12 +81,16 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         key = col[close] * 30 + zb[close]
         n = np.bincount(key, minlength=nb * 30)
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
-        in_plane = _in_plane(d_all[fp] - face(s_all[fp]), p)
+        in_plane = _in_plane(rel[abs_d < 0.2], p)
         occ = ((n > 0) & (np.abs(mean_d) < in_plane)).reshape(nb, 30)
-        # a column filled top to bottom with returns off the face is an open leaf's edge
-        leafy = (np.abs(d) > 0.08) & (np.abs(d) < 1.3)
-        off_face = np.bincount(col[leafy] * 30 + zb[leafy], minlength=nb * 30).reshape(nb, 30)
-        filled = (off_face[:, 1:19] > 0).sum(axis=1) >= 16
+        # a column filled top to bottom with returns before the face is an open leaf's edge
+        # (one filled beyond it was seen through an opening: a leaf swung away, the room
+        # beyond; within a wall's thickness behind it, a jamb's reveal at the opening's end)
+        cells = col * 30 + zb
+        ahead = (d > 0.08) & (d < 1.3)
+        reveal_d = (d < -0.08) & (d > -REVEAL_M)
+        filled = _filled(np.bincount(cells[ahead], minlength=nb * 30).reshape(nb, 30))
+        reveal = _filled(np.bincount(cells[reveal_d], minlength=nb * 30).reshape(nb, 30))
         seen = occ.any(axis=1) | filled
         # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall
@@ -92,9 +106,11 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         door_col |= (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
-        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all)
+        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, ds[2 * k + 1], z_all)
         candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
+            a0 += int(reveal[a0] and a1 - a0 > 1)          # a jamb's reveal is no gap
+            a1 -= int(reveal[a1 - 1] and a1 - a0 > 1)
             # the jambs lie inside the first wall bins on each side: half a bin each
             width = (a1 - a0 + 1) * BIN_M
             if not p.door_width_min_m - BIN_M <= width <= p.door_width_max_m:
@@ -108,9 +124,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if float(np.hypot(*centre)) > p.max_range_m:
                 continue                     # too sparse that far to tell a door from a gap
             # the door's own returns and its jambs' (all _door_state looks at)
-            m = near & (s_all > s0 - 0.15) & (s_all < s1 + 0.15)
-            sm = s_all[m]
-            state, confidence = _door_state(zbuf, w, sm, d_all[m] - face(sm), z_all[m], s0, s1,
+            m = (s_near > s0 - 0.15) & (s_near < s1 + 0.15)
+            state, confidence = _door_state(zbuf, w, s_near[m], rel[m], z_near[m], s0, s1,
                                             crossing, p)
             if state is None or (state == "unknown" and lintel[a0:a1].mean() < 0.5):
                 continue                     # a possible door needs wall seen above its gap
@@ -170,11 +185,10 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 continue
             if shadow is None:
                 # the face lies within 12 cm of the line: what may stand 0.1 metres before it
-                m = near & (d_all > -0.02) & (d_all < w.offset - 0.18)
-                sm = s_all[m]
-                dm = d_all[m] - face(sm)
-                front = (dm > 0.1) & (dm < w.offset - 0.3)
-                shadow = _bins_of(_along_beams(w, pts[m][front], zbuf.height), lo, nb)
+                m = (d_near > -0.02) & (d_near < w.offset - 0.18)
+                front = m & (rel > 0.1) & (rel < w.offset - 0.3)
+                shadow = _bins_of(_on_wall(w.offset, d_near[front], s_near[front],
+                                           z_near[front], zbuf.height), lo, nb)
             if shadow[a0:a1, rows].mean() > p.window_shadow:
                 continue
             panes.append([a0, a1, height])
@@ -200,6 +214,20 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             it["id"] = f"{kind}-{i}"
     a.model["doors"] = doors
     a.model["windows"] = windows
+
+
+def _params(a: Analysis, cfg: AnalysisConfig) -> OpeningParams:
+    """The openings' parameters, checked once an analysis (its context keeps them)."""
+    params = a.context.get("detector_params")
+    if params is None:
+        params = a.context["detector_params"] = detector_params(cfg)
+    return params.openings
+
+
+def _filled(counts: np.ndarray) -> np.ndarray:
+    """Per column of a layout's return counts, whether it has returns from 0.1 metres to door
+    height (two bins may be empty)."""
+    return (counts[:, 1:19] > 0).sum(axis=1) >= 16
 
 
 def _spread(occ: np.ndarray) -> np.ndarray:
@@ -321,9 +349,17 @@ def _in_plane(d: np.ndarray, p: OpeningParams) -> float:
 def _along_beams(w: WallSegment, pts: np.ndarray, height: float) -> np.ndarray:
     """Where the beams to the returns ``pts`` in front of the wall would have met it, went
     they on: ``(K, 2)`` position along the wall and height (their shadows on it)."""
-    d = pts[:, :2] @ w.normal + w.offset
-    t = w.offset / (w.offset - d)                   # beyond 1: the wall lies farther on
-    return np.column_stack([t * (pts[:, :2] @ w.direction), height + t * (pts[:, 2] - height)])
+    return _on_wall(w.offset, pts[:, :2] @ w.normal + w.offset, pts[:, :2] @ w.direction,
+                    pts[:, 2], height)
+
+
+def _on_wall(offset: float, d: np.ndarray, s: np.ndarray, z: np.ndarray,
+             height: float) -> np.ndarray:
+    """Where the beams from the scanner (``offset`` before the wall's line, ``height`` up) to
+    the returns at signed distances ``d`` from the line, positions ``s`` along it and heights
+    ``z`` meet the line: ``(K, 2)`` position along it and height."""
+    t = offset / (offset - d)               # below 1: the return lies beyond the line
+    return np.column_stack([t * s, height + t * (z - height)])
 
 
 def _bins_of(sz: np.ndarray, lo: float, nb: int) -> np.ndarray:
@@ -342,19 +378,18 @@ def _bins_of(sz: np.ndarray, lo: float, nb: int) -> np.ndarray:
 
 
 def beam_crossings(w: WallSegment, pts: np.ndarray, height: float,
-                   beyond_m: float = 0.1, d: np.ndarray | None = None) -> np.ndarray:
+                   beyond_m: float = 0.1, d: np.ndarray | None = None,
+                   s: np.ndarray | None = None, z: np.ndarray | None = None) -> np.ndarray:
     """Where the beams of the returns beyond the wall's line crossed it: ``(K, 2)`` position
     along the wall and height. A return beyond the line was reached through an opening, so
-    these are the places the beams went through (``d``: the returns' signed distances from
-    the line, when already known)."""
+    these are the places the beams went through (``d``, ``s``, ``z``: the returns' signed
+    distances from the line, positions along it and heights, when already known)."""
     if d is None:
         d = pts[:, :2] @ w.normal + w.offset
-    beyond = d < -beyond_m
-    if not beyond.any():
-        return np.zeros((0, 2))
-    q = pts[beyond]
-    t = w.offset / (w.offset - d[beyond])            # the scanner is ``offset`` in front
-    return np.column_stack([t * (q[:, :2] @ w.direction), height + t * (q[:, 2] - height)])
+    beyond = np.flatnonzero(d < -beyond_m)
+    along = pts[beyond, :2] @ w.direction if s is None else s[beyond]
+    return _on_wall(w.offset, d[beyond], along, pts[beyond, 2] if z is None else z[beyond],
+                    height)
 
 
 def _beams_through(crossing: np.ndarray, s0: float, s1: float,
@@ -397,10 +432,11 @@ def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: 
     if beams >= p.open_beams or (n_beyond >= p.min_beyond and through >= p.open_beams):
         return "open", 0.9
     # an open leaf turned into the room hides part of its own opening: it stands at a jamb,
-    # in front of the wall, door-high
+    # in front of the wall, door-high (a cupboard before the gap is no leaf)
     turned = ((np.abs(s - s0) < 0.12) | (np.abs(s - s1) < 0.12)) & (d > 0.1) & (d < 1.3) \
         & (z > 0.3) & (z < 1.9)
-    if turned.sum() >= 10 and (beams >= p.open_beams / 3 or n_beyond >= p.min_beyond):
+    if turned.sum() >= 10 and np.count_nonzero(turned & (z > LEAF_HIGH_M)) >= 3 \
+            and (beams >= p.open_beams / 3 or n_beyond >= p.min_beyond):
         return "open", 0.7
     # furniture before the gap hides its lower part, and above it the beams went on with no
     # return: a door or a dark gap, it cannot tell (a gap hidden all the way up is no door)
