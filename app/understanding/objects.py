@@ -29,6 +29,8 @@ from app.vocabulary import ObjectClass
 CELL_M = 0.05
 MIN_POINTS = 12
 WALL_CLEAR_M = 0.06          # returns this close to a wall's face belong to the wall
+THROUGH_FROM_M = 0.25        # seen through an open door: this far beyond the wall's face ...
+THROUGH_BELOW_M = 1.8        # ... and below this height (its lintel, its leaf's top are not)
 FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
 SOFA_DEPTH_M = 1.2           # a sofa is less deep; a low thing as long and deeper is a bed
 
@@ -410,11 +412,22 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
     ok = (z > cfg.obstacle_min_height_m) & (z <= cfg.z_max_m + 0.3) & (foot2 <= p.range_m ** 2)
     # the sensor's own stand (a tripod, a cart) and the user's feet stand at its foot
     ok &= ~((foot2 < p.stand_radius_m ** 2) & (z < a.floor.offset + 0.1))
-    for w in a.walls:                               # a wall's own clutter: frames, leaves
+    doors = _open_doors(a)
+    for k, w in enumerate(a.walls):                 # a wall's own clutter: frames, leaves
         d = q[:, :2] @ w.normal + w.offset
         s = q[:, :2] @ w.direction
         ok &= ~((np.abs(d) < WALL_CLEAR_M) & (s > w.s0 - 0.1) & (s < w.s1 + 0.1))
-        ok &= ~((d < -WALL_CLEAR_M) & (s > w.s0) & (s < w.s1))       # beyond the wall
+        beyond = (d < -WALL_CLEAR_M) & (s > w.s0) & (s < w.s1)
+        if beyond.any() and doors.get(k):
+            # seen through an open door of the wall: where its beam crossed the wall's line
+            # (not the doorway's own jambs, lintel and leaf: near the wall, or high up)
+            crossed = s[beyond] * w.offset / (w.offset - d[beyond])
+            through = (d[beyond] < -THROUGH_FROM_M) & (z[beyond] < THROUGH_BELOW_M)
+            within = np.zeros(int(beyond.sum()), dtype=bool)
+            for lo, hi in doors[k]:
+                within |= (crossed > lo) & (crossed < hi)
+            beyond[np.flatnonzero(beyond)[through & within]] = False
+        ok &= ~beyond                               # beyond the wall
     top = a.context.get("raised_top")
     if top is not None and np.isfinite(top).any():
         # stairs and platforms are structure up to their top (their risers included), not
@@ -430,6 +443,21 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
         ok &= ~(inside & grown.ravel()[cell] & (q[:, 2] <= filled.ravel()[cell] + 0.15))
     idx = idx[ok]
     return pts[idx], a.plane_of[idx]
+
+
+def _open_doors(a: Analysis) -> dict[int, list[tuple[float, float]]]:
+    """The open doors found in each wall (by its index in ``a.walls``): their spans along the
+    wall's direction, what the scanner sees through them is in the next room."""
+    out: dict[int, list[tuple[float, float]]] = {}
+    ids = {f"wall-{k + 1}": k for k in range(len(a.walls))}
+    for door in a.model.get("doors") or []:
+        k = ids.get(door.get("wall", ""))
+        if k is None or door.get("state") != "open":
+            continue
+        c = float(np.asarray(door["center"], dtype=np.float64) @ a.walls[k].direction)
+        half = float(door["width"]) / 2
+        out.setdefault(k, []).append((c - half, c + half))
+    return out
 
 
 class _Cells:
@@ -840,12 +868,14 @@ def _halves(a: np.ndarray, b: np.ndarray, ha: float, hb: float) -> bool:
 
 def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
     """An open door's leaf: thin, door-high and door-wide, a metre tall at least (a sign
-    sticking out of a wall at head height is no leaf), with an end at a wall."""
+    sticking out of a wall at head height is no leaf), with an end at a wall (or as near it
+    as what is seen through a door begins: ``THROUGH_FROM_M``)."""
     if not (s.width <= 0.12 and 1.7 <= s.height <= 2.3 and 0.5 <= s.length <= 1.3
             and s.height - s.bottom >= 1.0):
         return False
     xy = members[:, :2]
-    return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < 0.2 for w in a.walls)
+    return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < THROUGH_FROM_M + 0.1
+               for w in a.walls)
 
 
 @functools.cache

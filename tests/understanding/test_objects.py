@@ -331,3 +331,20 @@ def test_a_night_stand_beside_a_beds_head_is_its_own_item(p):
     # hidden there), not a night stand
     longer = np.vstack([bed, _slab(2.0, 3.95, 0.75, 1.2, 0.5)])
     assert len(ob._beside_the_back(longer, ob.shape_of(longer, tall_m=p.tall_part_m), p)) == 1
+
+
+def test_what_stands_in_the_next_room_is_seen_through_an_open_doorway():
+    # a partition across the room at x = 3.5 with a doorway from y = 2.5 to 3.5 (a lintel
+    # above 2.05 metres), and a box beyond it, in line with the scanner and the doorway
+    wall = [{"type": "box", "center": [3.5, 1.25, 1.3], "size": [0.12, 2.5, 2.6],
+             "label": "wall"},
+            {"type": "box", "center": [3.5, 4.75, 1.3], "size": [0.12, 2.5, 2.6],
+             "label": "wall"},
+            {"type": "box", "center": [3.5, 3.0, 2.325], "size": [0.12, 1.0, 0.55],
+             "label": "wall"}]
+    box = {"class": "box", "position": [5.2, 3.0], "size": [0.5, 0.4, 0.5]}
+    m = model_of(extra=wall, objects=[box])
+    near = [o for o in m["objects"] if np.hypot(o["center"][0] - 4.2, o["center"][1]) < 0.5]
+    assert len(near) == 1 and near[0]["class"] == "box", m["objects"]
+    # nothing of the doorway itself (its jambs, its lintel) is an object
+    assert not [o for o in m["objects"] if abs(o["center"][0] - 2.5) < 0.3], m["objects"]
