@@ -103,7 +103,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         behind = ((n > 0) & (mean_d < -p.in_plane_m) & (mean_d > -0.15)).reshape(nb, 30)
         seen_bins = (n > 0).reshape(nb, 30)[:, gap_rows].sum(axis=1)
         recessed = behind[:, gap_rows].sum(axis=1)
-        door_col |= (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
+        leaf_col = (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
+        door_col |= leaf_col
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         wall_id = f"wall-{k + 1}"
         crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, ds[2 * k + 1], z_all)
@@ -155,7 +156,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         sill = _sills(solid, p)
         door_s = (occ_s[:, gap_rows].sum(axis=1) <= 2) & ~occ_s[:, top_rows].any(axis=1) \
             & ~filled
-        win_col = solid[:, 1:9].any(axis=1) & ~door_s & ~door_col & ~np.isnan(sill)
+        # (a column the beams fell between is no door column here: its neighbours' wall counts)
+        win_col = solid[:, 1:9].any(axis=1) & ~door_s & ~leaf_col & ~np.isnan(sill)
         # an empty stretch no wider than window_bridge_m between window columns (beams that
         # fell between them) does not end the window; a wider one (something in front hides
         # the wall there) does
