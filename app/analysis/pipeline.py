@@ -146,12 +146,9 @@ def analyze(points: np.ndarray, cfg: AnalysisConfig, *, source: dict[str, Any],
         # the map uses every return, not only the centroids: far floor is sparse
         full = analysis.full_user_points = user_columns(frame, points)
         analysis.context["full_sensor_points"] = points
-        # the cells of every return and of every centroid, once, for the map and detectors
+        # the cells of every return, once, for the map and the detectors
         spec = GridSpec.around_user(cfg)
         analysis.full_cells = spec.cells_of(full[:, 0], full[:, 1])
-        up = analysis.user_points
-        analysis.cells = spec.cells_of(np.ascontiguousarray(up[:, 0]),
-                                       np.ascontiguousarray(up[:, 1]))
         analysis.grid = project(full, cfg, analysis.full_cells)
     t = lap("projection", t)
 

@@ -94,9 +94,9 @@ def voxel_downsample(points: np.ndarray, size: float) -> tuple[np.ndarray, np.nd
         group, counts = _sorted(key, cells)
     m = len(counts)
     out = np.empty((m, 3))
-    for i in range(3):
-        out[:, i] = np.bincount(group, weights=points[:, i], minlength=m)
-    out /= counts[:, None]
+    for i in range(3):      # each column's sums divided as they come (no broadcast pass)
+        np.divide(np.bincount(group, weights=points[:, i], minlength=m), counts,
+                  out=out[:, i])
     return out, counts
 
 
