@@ -92,6 +92,7 @@ class _CellIndex:
     def __init__(self, points: np.ndarray, cell: float):
         key, cells = voxel_keys(points, cell)
         self.idx, self.keys = stable_order(key, cells)
+        self.points32 = points.astype(np.float32)       # the scoring samples' precision
 
     def groups(self, alive: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For the alive points: their indices in cell order, and where each cell starts in
@@ -166,6 +167,16 @@ class _Scores:
         return out
 
 
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of two ``(N, 3)`` arrays (``np.cross`` without its overhead,
+    the same values)."""
+    out = np.empty_like(u)
+    out[:, 0] = u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]
+    out[:, 1] = u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]
+    out[:, 2] = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+    return out
+
+
 def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
                 rng: np.random.Generator, cfg: AnalysisConfig,
                 work: _Scores) -> tuple[np.ndarray, float] | None:
@@ -177,15 +188,16 @@ def _best_local(points: np.ndarray, cells: _CellIndex, alive: np.ndarray,
     start, size = starts[cell], sizes[cell]
     j1 = start + (rng.random(h) * size).astype(np.int64)
     j2 = start + (rng.random(h) * size).astype(np.int64)
-    a, b, c = points[idx[seeds]], points[idx[j1]], points[idx[j2]]
-    normals = np.cross(b - a, c - a)
-    norm = np.linalg.norm(normals, axis=1)
+    a, b, c = np.take(points, idx[np.concatenate([seeds, j1, j2])], axis=0).reshape(3, h, 3)
+    normals = _cross(b - a, c - a)
+    sq = normals * normals
+    norm = np.sqrt(sq[:, 0] + sq[:, 1] + sq[:, 2])       # np.linalg.norm's sum, bit for bit
     good = norm > 1e-4
     if not good.any():
         return None
     normals = normals[good] / norm[good, None]
     offsets = -np.einsum("ij,ij->i", normals, a[good])
-    sample = points[idx[_subset(m, cfg.ransac_sample_points)]].astype(np.float32)
+    sample = np.take(cells.points32, idx[_subset(m, cfg.ransac_sample_points)], axis=0)
     best = work.best(normals.astype(np.float32), offsets.astype(np.float32), sample,
                      np.float32(cfg.ransac_distance_m))
     return normals[best], float(offsets[best])
