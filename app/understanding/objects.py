@@ -32,6 +32,9 @@ WALL_CLEAR_M = 0.06          # returns this close to a wall's face belong to the
 THROUGH_FROM_M = 0.25        # seen through an open door: this far beyond the wall's face ...
 THROUGH_BELOW_M = 1.8        # ... and below this height (its lintel, its leaf's top are not)
 FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
+BED_PART_M = 1.2             # a low top this long on solid sides is (part of) a bed
+PERSON_SIDE_M = 0.35         # a person seen side on is this long at most (head as wide) ...
+PERSON_THICK_M = 0.12        # ... and this thick at least, all the way up (no stem, no board)
 SOFA_DEPTH_M = 1.2           # a sofa is less deep; a low thing as long and deeper is a bed
 
 
@@ -246,8 +249,11 @@ def classify(s: Shape, planar: bool = False,
         if W >= 0.2 and L >= 0.4 and H - s.bottom <= 0.8:
             return "shelf", 0.45      # a deep board hung on a wall
         return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a lamp
-    if 1.4 <= H <= 2.05 and 0.25 <= L <= 0.7 and W <= 0.6 and not s.hollow \
-            and (s.head_ratio < 0.75 or (L <= 0.55 and W <= 0.3 and s.head_ratio < 0.95)):
+    if 1.4 <= H <= 2.05 and W <= 0.6 and not s.hollow \
+            and ((0.25 <= L <= 0.7 and (s.head_ratio < 0.75
+                                        or (L <= 0.55 and W <= 0.3 and s.head_ratio < 0.95)))
+                 or (L <= PERSON_SIDE_M and W >= PERSON_THICK_M
+                     and s.mid_width >= PERSON_THICK_M)):
         return "person", 0.7          # a head narrower than the shoulders, or a body's size
     if H >= 1.0 and (FURNITURE_M[0] < L or FURNITURE_M[1] < W):
         return "unknown", 0.3         # larger than furniture: several things, seen as one
@@ -261,6 +267,8 @@ def classify(s: Shape, planar: bool = False,
             and (H <= 0.68 or (s.tall_across >= 0.6 and s.tall_along <= 0.35)
                  or (W >= SOFA_DEPTH_M and H <= 1.0 and s.top_share <= 0.15)):
         return "bed", 0.6             # a mattress's flat top, a headboard across one end
+    if 0.4 <= H <= 0.68 and L >= BED_PART_M and W >= 0.5 and s.mid_cover >= 0.7:
+        return "bed", 0.5             # part of a mattress on its frame: solid sides, no legs
     if 0.78 <= H <= 1.1 and L >= 1.3 and 0.5 <= W < SOFA_DEPTH_M:
         return "sofa", 0.65
     if 0.8 <= H <= 1.15 and L <= 0.8:

@@ -348,3 +348,17 @@ def test_what_stands_in_the_next_room_is_seen_through_an_open_doorway():
     assert len(near) == 1 and near[0]["class"] == "box", m["objects"]
     # nothing of the doorway itself (its jambs, its lintel) is an object
     assert not [o for o in m["objects"] if abs(o["center"][0] - 2.5) < 0.3], m["objects"]
+
+
+def test_a_person_seen_side_on_is_a_person_a_board_or_a_stem_is_not(p):
+    # side on, a body is as narrow as its head: 20 by 20 centimetres, thick all the way up
+    side_on = replace(BASE, length=0.2, width=0.19, height=1.57, mid_share=0.8, mid_width=0.17,
+                      head_ratio=1.2, bottom=0.05)
+    assert ob.classify(side_on, p=p)[0] == "person"
+    # a board seen edge on (a shelf's side) is as tall but thin
+    assert ob.classify(replace(side_on, width=0.05), p=p)[0] != "person"
+    # a low mattress on its solid frame, part of it seen, is a bed; on legs, a table
+    part = replace(BASE, length=1.45, width=1.1, height=0.5, top_share=0.6, mid_share=0.3,
+                   mid_cover=0.9)
+    assert ob.classify(part, p=p)[0] == "bed"
+    assert ob.classify(replace(part, mid_cover=0.4), p=p)[0] == "table"
