@@ -112,6 +112,11 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         for a0, a1 in _runs(door_col):
             a0 += int(reveal[a0] and a1 - a0 > 1)          # a jamb's reveal is no gap
             a1 -= int(reveal[a1 - 1] and a1 - a0 > 1)
+            # a door's gap lies under its lintel: where no wall is seen above a run's end, it
+            # goes on past the wall's seen end (into a corner) or up to the ceiling, no door
+            over = a0 + np.flatnonzero(lintel[a0:a1])
+            if len(over):
+                a0, a1 = int(over[0]), int(over[-1]) + 1
             # the jambs lie inside the first wall bins on each side: half a bin each
             width = (a1 - a0 + 1) * BIN_M
             if not p.door_width_min_m - BIN_M <= width <= p.door_width_max_m:
