@@ -106,15 +106,17 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         leaf_col = (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
         door_col |= leaf_col
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
+        lintel_near = _spread(_spread(_spread(lintel)))
         wall_id = f"wall-{k + 1}"
         crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, ds[2 * k + 1], z_all)
         candidates: list[tuple[float, float, float, dict]] = []
         for a0, a1 in _runs(door_col):
             a0 += int(reveal[a0] and a1 - a0 > 1)          # a jamb's reveal is no gap
             a1 -= int(reveal[a1 - 1] and a1 - a0 > 1)
-            # a door's gap lies under its lintel: where no wall is seen above a run's end, it
-            # goes on past the wall's seen end (into a corner) or up to the ceiling, no door
-            over = a0 + np.flatnonzero(lintel[a0:a1])
+            # a door's gap lies under its lintel: where no wall is seen above a run's end (or
+            # within 15 centimetres: seen edge on, a wall's scan lines lie apart), it goes on
+            # past the wall's seen end (into a corner) or up to the ceiling, no door
+            over = a0 + np.flatnonzero(lintel_near[a0:a1])
             if len(over):
                 a0, a1 = int(over[0]), int(over[-1]) + 1
             # the jambs lie inside the first wall bins on each side: half a bin each
@@ -297,6 +299,16 @@ def _through(zbuf: ZBuffer, w: WallSegment, s0: float, s1: float, z0: float,
     return float(np.mean(near > rng + 0.3))
 
 
+def _through_seen(zbuf: ZBuffer, w: WallSegment, s0: float, s1: float, z0: float,
+                  z1: float) -> float:
+    """As :func:`_through`, of the beams toward the stretch that nothing nearer hid (furniture
+    before a door hides its foot, not its opening), when they are at least half of them."""
+    rng, near = zbuf.nearest(_targets(w, s0, s1, z0, z1))
+    seen = near >= rng - 0.12
+    went = near > rng + 0.3
+    return float(np.mean(went[seen])) if np.mean(seen) >= 0.5 else float(np.mean(went))
+
+
 def _face(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams) -> np.ndarray:
     """Where the wall's face lies at each position ``s``, as a signed distance from its fitted
     line (see :func:`_face_fit`)."""
@@ -433,9 +445,10 @@ def _door_state(zbuf: ZBuffer, w: WallSegment, s: np.ndarray, d: np.ndarray, z: 
     if len(leaf_bins) >= 5 and len(leaf_bins) >= 0.7 * len(bins):
         return "closed", 0.8
     beams, n_beyond = _beams_through(crossing, s0, s1, p)
-    through = _through(zbuf, w, s0, s1, 0.3, DOOR_TOP_M)
+    through = _through_seen(zbuf, w, s0, s1, 0.3, DOOR_TOP_M)
     # seen at a slant, the beams through an opening meet its far reveal a little beyond the
     # line, and the rest go on without a return: some returns beyond and most beams through
+    # (of those nothing before the opening hid)
     if beams >= p.open_beams or (n_beyond >= p.min_beyond and through >= p.open_beams):
         return "open", 0.9
     # an open leaf turned into the room hides part of its own opening: it stands at a jamb,
