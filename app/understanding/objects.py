@@ -747,9 +747,13 @@ def _side_by_side(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.nda
     lo = float(u.min())
     n = int((float(u.max()) - lo) / CELL_M) + 1
     col = np.clip(((u - lo) / CELL_M).astype(int), 0, n - 1)
-    rows = max(1, int((s.height - 0.2) / 0.1))
-    key = np.unique(col[body] * 100 + (z[body] / 0.1).astype(int))
-    fill = np.bincount(key // 100, minlength=n) / rows
+    # the share of the heights seen in front (the rest may be hidden) that each column, with
+    # its neighbour (a panel may straddle two), has returns at
+    row = (z[body] / 0.1).astype(np.int64)
+    rows = max(1, len(np.unique(row)))
+    occ = np.zeros((n + 1, int(row.max(initial=0)) + 1), dtype=bool)
+    occ[col[body], row] = True
+    fill = (occ[:-1] | occ[1:]).sum(axis=1) / rows
     if float(np.median(fill)) > 0.5:
         return [members]                  # solid all along: a cupboard's front, one thing
     inner = np.zeros(n, dtype=bool)

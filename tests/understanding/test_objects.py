@@ -362,3 +362,26 @@ def test_a_person_seen_side_on_is_a_person_a_board_or_a_stem_is_not(p):
                    mid_cover=0.9)
     assert ob.classify(part, p=p)[0] == "bed"
     assert ob.classify(replace(part, mid_cover=0.4), p=p)[0] == "table"
+
+
+def _shelf_row(x_front: float, ends: list[float], z0: float, height: float = 1.8):
+    """The front of shelves side by side along y (their panels at ``ends``), facing the
+    scanner at the origin, seen only above ``z0`` (the rest hidden)."""
+    pts = []
+    for zb in np.linspace(0.05, height - 0.02, 5):                # the boards, 30 cm deep
+        if zb >= z0:
+            pts.append(_slab(x_front, x_front + 0.3, ends[0], ends[-1], zb, step=0.04))
+    for y in ends:                                               # the panels, every height
+        gx, gz = np.meshgrid(np.arange(x_front, x_front + 0.3, 0.04),
+                             np.arange(max(z0, 0.1), height, 0.03))
+        pts.append(np.column_stack([gx.ravel(), np.full(gx.size, y), gz.ravel()]))
+    return np.vstack(pts)
+
+
+def test_shelves_side_by_side_are_split_with_their_lower_half_hidden(p):
+    row = _shelf_row(3.0, [-0.9, 0.0, 0.9], z0=0.0)
+    assert len(ob._side_by_side(row, ob.shape_of(row, tall_m=p.tall_part_m), p)) == 2
+    hidden = _shelf_row(3.0, [-0.9, 0.0, 0.9], z0=0.75)     # a sofa in front of them
+    assert len(ob._side_by_side(hidden, ob.shape_of(hidden, tall_m=p.tall_part_m), p)) == 2
+    one = _shelf_row(3.0, [-0.9, 0.9], z0=0.75)
+    assert len(ob._side_by_side(one, ob.shape_of(one, tall_m=p.tall_part_m), p)) == 1
