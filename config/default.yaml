@@ -199,6 +199,20 @@ analysis:
       # A sloped plane beside the floor up to this steepness (degrees) is a ramp (a sunken
       # floor's ramp can be short and steep; analysis.ramp_max_deg is the floor's own slope).
       ramp_max_deg: 25.0
+      # A cell's slope is that of the plane fitted to the heights of the cells this many cells
+      # around it each way (a ramp too small for a plane of its own in the cloud is found) ...
+      ramp_window_cells: 2
+      # ... at least this share of them seen with one surface each ...
+      ramp_fill_share: 0.4
+      # ... and lying this close to it (root mean square, metres): a step, a shadow's two
+      # levels or a flight's treads fit no plane.
+      ramp_fit_sd_m: 0.01
+      # A ramp holds at least this many sloped cells ...
+      ramp_min_cells: 6
+      # ... whose slopes point one way: their mean direction at least this long (1: all one).
+      ramp_coherence: 0.8
+      # ... and that run at least this far down the slope (metres).
+      ramp_min_length_m: 0.5
       # A floor edge followed by nothing is a possible drop only when the floor runs up to it:
       # this many cells before it ...
       runup_cells: 4

@@ -42,6 +42,12 @@ class FloorHazardParams:
     empty_run_cells: int = _rng(1, 50)             # empty cells after an edge: a possible drop
     slope_min_deg: float = _rng(0, 45)             # ground tilted more than this is a slope
     ramp_max_deg: float = _rng(0, 60)              # ... and a ramp up to this steep
+    ramp_window_cells: int = _rng(1, 10)           # a cell's slope: the plane this far round
+    ramp_fill_share: float = _rng(0, 1)            # ... over this share of the cells seen
+    ramp_fit_sd_m: float = _rng(0.001, 0.1)        # ... their heights this close to it
+    ramp_min_cells: int = _rng(1, 1000)            # a ramp has this many sloped cells ...
+    ramp_coherence: float = _rng(0, 1)             # ... that slope one way this closely
+    ramp_min_length_m: float = _rng(0, 10)         # ... and run this far along it
     runup_cells: int = _rng(1, 50)                 # floor cells before an edge: runs up to it
     runup_returns: int = _rng(1, 1000)             # ... each with this many floor returns
     runup_share: float = _rng(0, 1)                # ... along this share of the edge

@@ -16,71 +16,181 @@ from app.understanding.floorlevels import (
     touching,
 )
 from app.understanding.params import FloorHazardParams
-from app.understanding.regions import components, grow
+from app.understanding.regions import cell_stats, components, grow
 
 
 def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed: np.ndarray,
            returns: np.ndarray, flat_r: np.ndarray, inside_r: np.ndarray) -> list[FloorHazard]:
-    """Sloped planes beside the floor, from ``slope_min_deg`` to ``ramp_max_deg`` steep (a
-    sunken floor's short ramp may be steeper than a sloped floor the user stands on). One
-    steeper than the floor may be (``analysis.ramp_max_deg``) is a ramp only when the
-    ``returns`` over its cells hold no flight either way along it: a plane through a flight's
-    nosings is as steep."""
-    out = []
+    """Sloped surfaces beside the floor, from ``slope_min_deg`` to ``ramp_max_deg`` steep (a
+    sunken floor's short ramp may be steeper than a sloped floor the user stands on), read
+    from the height map of the ``returns`` near the ground: a ramp too small for a plane of
+    its own among the cloud's planes is still a sloped stretch of cells.
+
+    Every cell with one surface (its returns within ``flat_sd_m``) gets the plane fitted to
+    the cells around it (``ramp_window_cells`` each way, at least ``ramp_fill_share`` of them
+    seen); where that plane is tilted in range and fits within ``ramp_fit_sd_m`` the cell is
+    sloped (a step, a shadow's two levels or a flight's treads fit no plane). Sloped cells
+    that tilt one way are one ramp, with the cells beside them that lie on its plane, when it
+    spans at least ``min_step_m`` of height and touches the walkable floor. One steeper than
+    the floor may be (``analysis.ramp_max_deg``) is a ramp only when its returns hold no
+    flight either way along it."""
     spec = a.grid.spec
-    z = a.floor.normal
-    for k, (p, role) in enumerate(zip(a.planes, a.roles, strict=True)):
-        if role != "other" or k == a.floor.plane:
+    size = spec.shape[0] * spec.shape[1]
+    # the height map from the downsampled cloud (a few centroids a cell, every sparse return)
+    up = a.user_points[:, 2]
+    cloud = a.user_points[np.flatnonzero((up > -1.0) & (up < 0.5))]
+    flat, inside = spec.cells(cloud[:, :2])
+    flat, cloud = flat[inside], cloud[inside]
+    n, mean, sd = cell_stats(flat, cloud[:, 2], size)
+    surface = ((n >= 1) & (sd < fp.flat_sd_m)).reshape(spec.shape)
+    z = np.where(surface, mean.reshape(spec.shape), 0.0)
+    # only where a surface lies off the floor, over at least ramp_min_cells cells, can a ramp
+    # be (its top may meet the floor)
+    off_floor = surface & (np.abs(z) > fp.min_step_m / 2) & ~claimed
+    if off_floor.sum() < fp.ramp_min_cells:
+        return []
+    labels, count = components(off_floor, diagonal=True)
+    sizes = np.bincount(labels[labels >= 0], minlength=count)
+    off_floor = np.isin(labels, np.flatnonzero(sizes >= fp.ramp_min_cells))
+    if not off_floor.any():
+        return []
+    r = fp.ramp_window_cells
+    rows, cols = np.nonzero(off_floor)
+    box = (slice(max(rows.min() - 2 * r, 0), rows.max() + 2 * r + 1),
+           slice(max(cols.min() - 2 * r, 0), cols.max() + 2 * r + 1))
+    # each cell's surface where its returns lie (on a steep ramp a few returns off the
+    # cell's centre are centimetres higher or lower)
+    gx, gy = spec.centers()
+    with np.errstate(invalid="ignore", divide="ignore"):
+        px, py = (np.where(surface, (np.bincount(flat, weights=cloud[:, i], minlength=size)
+                                     / n).reshape(spec.shape), g)
+                  for i, g in ((0, gx), (1, gy)))
+    slope = np.full((2, *spec.shape), np.nan)
+    rms = np.full(spec.shape, np.inf)
+    seen = np.zeros(spec.shape)
+    slope[:, box[0], box[1]], rms[box], seen[box] = _local_planes(
+        surface[box], px[box], py[box], z[box], r)
+    grad = np.hypot(slope[0], slope[1])
+    window = (2 * r + 1) ** 2
+    with np.errstate(invalid="ignore"):
+        sloped = (grow(off_floor, r) & surface & (seen >= fp.ramp_fill_share * window)
+                  & (grad >= np.tan(np.radians(fp.slope_min_deg)))
+                  & (grad <= np.tan(np.radians(fp.ramp_max_deg))) & (rms <= fp.ramp_fit_sd_m)
+                  & ~claimed)
+    if not sloped.any():
+        return []
+    h = returns[:, 2]
+    near = inside_r & (h > -1.0) & (h < 0.5)
+    walk = a.grid.cells == WALKABLE
+    labels, count = components(sloped, diagonal=True)
+    sizes = np.bincount(labels[labels >= 0], minlength=count)
+    out = []
+    low = None                                      # mean height below the floor, per cell
+    for lab in np.flatnonzero(sizes >= fp.ramp_min_cells):
+        core = labels == lab
+        # one way down: the cells' own gradients agree
+        u = slope[:, core] / np.maximum(grad[core], 1e-9)
+        if np.hypot(*u.mean(axis=1)) < fp.ramp_coherence:
             continue
-        n = p.oriented(z).normal
-        tilt = float(np.degrees(np.arccos(np.clip(n @ z, -1, 1))))
+        coef = _plane(px[core], py[core], z[core])
+        # the ramp's cells: the core and the seen cells beside it on its plane, nearer to it
+        # than to the floor (the floor's cells past its top edge fit both)
+        off = np.abs(z - (coef[0] * px + coef[1] * py + coef[2]))
+        on = (surface & grow(core, fp.ramp_window_cells) & ~claimed
+              & (off <= 2 * fp.ramp_fit_sd_m) & (off < np.abs(z)))
+        lab2, _ = components(on, diagonal=True)
+        mask = np.isin(lab2, np.unique(lab2[core & on]))
+        if mask.sum() < fp.ramp_min_cells:
+            continue
+        coef = _plane(px[mask], py[mask], z[mask])
+        g = float(np.hypot(coef[0], coef[1]))
+        tilt = float(np.degrees(np.arctan(g)))
         if not fp.slope_min_deg <= tilt <= fp.ramp_max_deg:
             continue
-        pts = a.user_points[p.inliers]
-        pts = pts[(np.abs(pts[:, 2]) > cfg.floor_tolerance_m) & (pts[:, 2] > -1.0)
-                  & (pts[:, 2] < 0.5)]
-        if len(pts) < 20:
+        heights = z[mask]
+        if np.ptp(heights) < fp.min_step_m or not touching(mask, walk):
             continue
-        flat, inside = spec.cells(pts[:, :2])
-        mask = np.zeros(spec.shape[0] * spec.shape[1], dtype=bool)
-        mask[flat[inside]] = True
-        mask = mask.reshape(spec.shape) & ~claimed
-        labels, count = components(mask, diagonal=True)
-        if count == 0:
-            continue
-        sizes = np.bincount(labels[labels >= 0])
-        mask = labels == int(np.argmax(sizes))
-        keep = mask.ravel()[np.where(inside, flat, 0)] & inside
-        pts = pts[keep]
-        h = pts[:, 2]
-        if mask.sum() < 6 or np.ptp(h) < fp.min_step_m:
-            continue
-        if not touching(mask, a.grid.cells == WALKABLE):
-            continue
-        nu = a.frame.axes @ n                       # the normal in the user frame
-        downhill = nu[:2] / max(np.linalg.norm(nu[:2]), 1e-9)
+        downhill = -coef[:2] / max(g, 1e-9)
+        if np.ptp(px[mask] * downhill[0] + py[mask] * downhill[1]) + spec.resolution \
+                < fp.ramp_min_length_m:
+            continue                                # a sloped patch, no way down
+        sel = near & mask.ravel()[np.where(inside_r, flat_r, 0)]
+        pts = returns[sel]
         if not _continuous(pts[:, :2] @ downhill):
             continue                                # strips along stair nosings: no slope
         if tilt > cfg.ramp_max_deg:
-            over = inside_r & mask.ravel()[np.where(inside_r, flat_r, 0)] \
-                & (returns[:, 2] > -1.0) & (returns[:, 2] < 0.5)
-            along, up = returns[over, :2] @ downhill, returns[over, 2]
+            along, up = pts[:, :2] @ downhill, pts[:, 2]
             if any(f is not None and f.steps >= 2
                    for f in (flight(along, up, a.floor.offset, fp),
                              flight(-along, up, a.floor.offset, fp))):
                 continue
-        centre = pts[:, :2].mean(axis=0)
+        centre = np.array([gx[mask].mean(), gy[mask].mean()])
         going_down = float(downhill @ centre) > 0
-        out.append(FloorHazard("ramp_down" if going_down else "ramp_up", np.argwhere(mask),
-                               -float(np.ptp(h)) if going_down else float(np.ptp(h)),
+        rise = float(np.ptp(heights))
+        if low is None:
+            below = near & (h < -cfg.floor_tolerance_m)
+            n_low, low, _ = cell_stats(flat_r[below], h[below], size)
+            low = np.where(n_low > 0, low, np.nan).reshape(spec.shape)
+        # its edge: the cells beside it, off the floor, whose returns below the floor lie
+        # between its foot and its top (they mix its surface with what lies beside it)
+        with np.errstate(invalid="ignore"):
+            edge = (grow(mask, 1) & ~mask & ~walk & ~claimed
+                    & (low > heights.min() + cfg.floor_tolerance_m) & (low < heights.max()))
+        out.append(FloorHazard("ramp_down" if going_down else "ramp_up",
+                               np.argwhere(mask | edge), -rise if going_down else rise,
                                {"slope_deg": round(tilt, 1),
-                                "gradient_percent": round(100.0 * np.tan(np.radians(tilt)))}))
-        claimed |= mask
+                                "gradient_percent": round(100.0 * g)}))
+        claimed |= mask | edge
         drop = _ramp_drop(a, fp, mask, pts, going_down)
         if drop is not None:
             out.append(drop)
             claimed[drop.cells[:, 0], drop.cells[:, 1]] = True
     return out
+
+
+def _box(values: np.ndarray, r: int) -> np.ndarray:
+    """The sums of ``values`` (``(K, R, C)``) over the square of ``r`` cells each way around
+    every cell (the grid's edge cuts it), from one summed-area table."""
+    k, rows, cols = values.shape
+    table = np.zeros((k, rows + 2 * r + 1, cols + 2 * r + 1))
+    table[:, r + 1:rows + r + 1, r + 1:cols + r + 1] = values
+    np.cumsum(table, axis=1, out=table)
+    np.cumsum(table, axis=2, out=table)
+    w = 2 * r + 1
+    return (table[:, w:, w:] - table[:, :-w, w:] - table[:, w:, :-w] + table[:, :-w, :-w])
+
+
+def _local_planes(seen: np.ndarray, gx: np.ndarray, gy: np.ndarray, z: np.ndarray,
+                  r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The least-squares plane through the seen cells' heights ``z`` around every cell (``r``
+    cells each way): its slope ``(dz/dx, dz/dy)`` (shape ``(2, R, C)``), the root mean square
+    of the heights about it, and how many cells it was fitted to."""
+    # about the middle of the cells (the sums stay small)
+    x0, y0 = float(gx.mean()), float(gy.mean())
+    x, y = np.where(seen, gx - x0, 0.0), np.where(seen, gy - y0, 0.0)
+    s, sx_, sy_, sz, sxx, syy, sxy, sxz, syz, szz = _box(
+        np.stack([seen.astype(np.float64), x, y, z, x * x, y * y, x * y, x * z, y * z, z * z]), r)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inv = 1.0 / s
+        mx, my, mz = sx_ * inv, sy_ * inv, sz * inv
+        cxx = sxx * inv - mx * mx
+        cyy = syy * inv - my * my
+        cxy = sxy * inv - mx * my
+        cxz = sxz * inv - mx * mz
+        cyz = syz * inv - my * mz
+        czz = szz * inv - mz * mz
+        det = cxx * cyy - cxy * cxy
+        ok = det > 1e-12
+        det = np.where(ok, det, np.nan)
+        sx = (cyy * cxz - cxy * cyz) / det
+        sy = (cxx * cyz - cxy * cxz) / det
+        rms = np.sqrt(np.maximum(czz - sx * cxz - sy * cyz, 0.0))
+    return np.stack([sx, sy]), np.where(ok, rms, np.inf), s
+
+
+def _plane(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The least-squares plane ``z = a x + b y + c`` through the points: ``(a, b, c)``."""
+    return np.linalg.lstsq(np.c_[x, y, np.ones(len(x))], z, rcond=None)[0]
 
 
 def _ramp_drop(a: Analysis, fp: FloorHazardParams, mask: np.ndarray, pts: np.ndarray,
