@@ -31,10 +31,10 @@ LEAF_HIGH_M = 1.5           # an open leaf turned into the room is seen above th
 REVEAL_M = 0.3              # a jamb's reveal lies this deep behind the face at most
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Start and end (exclusive) of every run of True."""
     d = np.diff(np.r_[0, mask.astype(np.int8), 0])
-    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1), strict=True))
+    return np.flatnonzero(d == 1), np.flatnonzero(d == -1)
 
 
 def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
@@ -52,14 +52,19 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     # off the wall's face, only what stands between 0.1 and 2.5 metres high tells anything
     # (a leaf, furniture before it, the room beyond): not the floor or the ceiling
     standing = (z_all > 0.1) & (z_all < 2.5)
+    # the whole cloud's arrays are written into the same buffers wall after wall
+    d_all, abs_all = np.empty(len(pts)), np.empty(len(pts))
+    within, taken = np.empty(len(pts), dtype=bool), np.empty(len(pts), dtype=bool)
     for k, w in enumerate(a.walls):
-        d_all = ds[2 * k] + w.offset
-        abs_all = np.abs(d_all)
-        within = abs_all < 2.5               # the returns a wall's openings are told from
+        np.add(ds[2 * k], w.offset, out=d_all)
+        np.abs(d_all, out=abs_all)
+        np.less(abs_all, 2.5, out=within)    # the returns a wall's openings are told from
         s_min = float(np.min(ds[2 * k + 1], where=within, initial=np.inf))
         s_max = float(np.max(ds[2 * k + 1], where=within, initial=-np.inf))
         # taken out once: all the tests below but the beams' crossings look at these only
-        near = np.flatnonzero((abs_all < 0.2) | (within & standing))
+        np.logical_and(within, standing, out=taken)
+        np.logical_or(taken, np.less(abs_all, 0.2, out=within), out=taken)
+        near = np.flatnonzero(taken)
         s_near, d_near, z_near = ds[2 * k + 1][near], d_all[near], z_all[near]
         abs_d = np.abs(d_near)
         # measure from the face itself: the fitted line may lean toward a recessed door's
@@ -110,7 +115,9 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         wall_id = f"wall-{k + 1}"
         crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, ds[2 * k + 1], z_all)
         candidates: list[tuple[float, float, float, dict]] = []
-        for a0, a1 in _runs(door_col):
+        starts, ends = _runs(door_col)
+        wide = (ends - starts + 1) * BIN_M >= p.door_width_min_m - BIN_M   # trims only narrow
+        for a0, a1 in zip(starts[wide].tolist(), ends[wide].tolist(), strict=True):
             a0 += int(reveal[a0] and a1 - a0 > 1)          # a jamb's reveal is no gap
             a1 -= int(reveal[a1 - 1] and a1 - a0 > 1)
             # a door's gap lies under its lintel: where no wall is seen above a run's end (or
@@ -170,21 +177,20 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # the wall there) does
         empty = ~(n > 0).reshape(nb, 30)[:, 1:19].any(axis=1)
         bridge = np.zeros(nb, dtype=bool)
-        for e0, e1 in _runs(np.asarray(empty)):
-            bridge[e0:e1] = (e1 - e0) * BIN_M <= p.window_bridge_m
+        starts, ends = _runs(empty)
+        bridge[empty] = np.repeat((ends - starts) * BIN_M <= p.window_bridge_m, ends - starts)
         # where the things standing before the wall cast their shadows on it, seen from the
         # scanner: no window can be told there (a lamp's shade leaves a hole above it)
         shadow: np.ndarray | None = None
         panes: list[list[float]] = []
-        for a0, a1 in _runs(win_col | bridge):
-            if win_col[a0:a1].mean() < 0.5:
-                continue
-            while a0 < a1 and not win_col[a0]:
-                a0 += 1
-            while a1 > a0 and not win_col[a1 - 1]:
-                a1 -= 1
-            if a1 - a0 < 2:
-                continue
+        starts, ends = _runs(win_col | bridge)
+        count = np.r_[0, np.cumsum(win_col)]
+        count = count[ends] - count[starts]
+        # mostly window columns, at least two (the run is cut to its first and last)
+        keep = (count / np.maximum(ends - starts, 1) >= 0.5) & (count >= 2)
+        for r0, r1 in zip(starts[keep].tolist(), ends[keep].tolist(), strict=True):
+            cols = r0 + np.flatnonzero(win_col[r0:r1])
+            a0, a1 = int(cols[0]), int(cols[-1]) + 1
             s0, s1 = lo + a0 * BIN_M, lo + a1 * BIN_M
             if s0 > w.s1 - 0.2 or s1 < w.s0 + 0.2:
                 continue
@@ -327,24 +333,25 @@ def _face_fit(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams, s_m
     returns near the line (refit on those within ``FACE_FIT_M``)."""
     if len(d) < 20:
         return np.zeros_like
-    base = float(np.mean(d))                    # a level fit along the wall: the mean
-    keep = np.abs(d - base) < FACE_FIT_M
-    if keep.sum() >= 20:
-        base = float(np.mean(d[keep]))
 
     def level(at: np.ndarray) -> np.ndarray:
+        base = float(np.mean(d))                # a level fit along the wall: the mean
+        keep = np.abs(d - base) < FACE_FIT_M
+        if keep.sum() >= 20:
+            base = float(np.mean(d[keep]))
         return np.full_like(at, base)
 
-    high = z > p.lintel_m
-    if high.sum() < 20:
+    high = np.flatnonzero(z > p.lintel_m)
+    if len(high) < 20:
         return level
     nb = int((s_max - s_min) / p.face_bin_m) + 1
     b = ((s[high] - s_min) / p.face_bin_m).astype(int)
+    dh = d[high]
     n = np.bincount(b, minlength=nb)
-    mean = np.bincount(b, weights=d[high], minlength=nb) / np.maximum(n, 1)
-    ok = np.abs(d[high] - mean[b]) < FACE_FIT_M              # trim once around the mean
+    mean = np.bincount(b, weights=dh, minlength=nb) / np.maximum(n, 1)
+    ok = np.abs(dh - mean[b]) < FACE_FIT_M                  # trim once around the mean
     n = np.bincount(b[ok], minlength=nb)
-    mean = np.bincount(b[ok], weights=d[high][ok], minlength=nb) / np.maximum(n, 1)
+    mean = np.bincount(b[ok], weights=dh[ok], minlength=nb) / np.maximum(n, 1)
     good = n >= 5
     if good.sum() < 2:
         return level
@@ -358,10 +365,11 @@ def _in_plane(d: np.ndarray, p: OpeningParams) -> float:
     """How close to the face a bin's mean must lie to be wall: ``in_plane_m``, or twice the
     face's own spread (robust, from the returns near it) on a rough or noisy real wall, at
     most ``in_plane_max_m``."""
-    near = np.abs(d) < 0.08
-    if near.sum() < 20:
+    off = np.abs(d)
+    off = off[off < 0.08]
+    if len(off) < 20:
         return p.in_plane_m
-    spread = 1.4826 * float(np.median(np.abs(d[near])))
+    spread = 1.4826 * float(np.median(off))
     return float(np.clip(2.0 * spread, p.in_plane_m, p.in_plane_max_m))
 
 
