@@ -51,11 +51,19 @@ def _pieces(a: Analysis) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
     lab_of_point = np.full(len(ij_low), -1)
     ok = (ij_low >= 0).all(axis=1) & (ij_low < n).all(axis=1)
     lab_of_point[ok] = labels[ij_low[ok, 0], ij_low[ok, 1]]
+    # each piece's cells (row-major, as np.argwhere gives them) and its returns' heights,
+    # grouped once by sorting, not searched for piece by piece
+    rc = np.argwhere(labels >= 0)
+    cell_lab = labels[rc[:, 0], rc[:, 1]]
+    by_cell = np.argsort(cell_lab, kind="stable")
+    cell_bounds = np.searchsorted(cell_lab[by_cell], np.arange(count + 1))
+    has = lab_of_point >= 0
+    pt_lab, pt_h = lab_of_point[has], heights[has]
+    by_point = np.argsort(pt_lab, kind="stable")
+    pt_bounds = np.searchsorted(pt_lab[by_point], np.arange(count + 1))
     out = []
-    for k in range(count):
-        cells = np.argwhere(labels == k)
-        if len(cells) < 4:
-            continue
+    for k in np.flatnonzero(np.diff(cell_bounds) >= 4).tolist():
+        cells = rc[by_cell[cell_bounds[k]:cell_bounds[k + 1]]]
         xy = (cells + 0.5) * CELL_M + lo
         c = xy.mean(axis=0)
         _, vecs = np.linalg.eigh((xy - c).T @ (xy - c))
@@ -65,7 +73,7 @@ def _pieces(a: Analysis) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
         length, width = float(np.ptp(along)) + CELL_M, float(np.ptp(across)) + CELL_M
         if width > MAX_WIDTH_M or length < MIN_PIECE_M:
             continue
-        h = heights[lab_of_point == k]
+        h = pt_h[by_point[pt_bounds[k]:pt_bounds[k + 1]]]
         out.append((c + u * (along.max() + along.min()) / 2, u, length / 2,
                     float(np.median(h)) if len(h) else LOW_BAND[0]))
     return out

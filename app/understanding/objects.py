@@ -303,7 +303,10 @@ def _desk_like(s: Shape) -> bool:
 
 def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     """Add ``objects`` to the model, and low obstacles and overhangs to the hazards' inputs."""
-    p = detector_params(cfg).objects
+    params = a.context.get("detector_params")
+    if params is None:                      # checked once an analysis, shared by detectors
+        params = a.context["detector_params"] = detector_params(cfg)
+    p = params.objects
     obj, obj_plane = _object_returns(a, cfg, p)
     items: list[dict[str, Any]] = []
     hazards: list[tuple] = []
@@ -335,13 +338,15 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
                 parts = _overhanging(members, shape, p, a)   # a sign on its pole
             if len(parts) == 1:
                 parts = _side_by_side(members, shape, p)     # shelves side by side
-            beside = ""
+            beside, first = "", None
             if len(parts) == 1:
                 parts = _beside_the_back(members, shape, p)  # a bed's night stands
                 if len(parts) > 1:
-                    beside = classify(shape_of(parts[0], tall_m=p.tall_part_m), p=p)[0]
+                    first = shape_of(parts[0], legs=shape.legs, tall_m=p.tall_part_m)
+                    beside = classify(first, p=p)[0]
             for part in parts:
-                part_shape = shape if part is members else \
+                part_shape = shape if part is members else first if part is parts[0] \
+                    and first is not None else \
                     shape_of(part, legs=part is parts[0] and shape.legs, tall_m=p.tall_part_m)
                 if table and part is parts[0]:
                     part_shape = replace(part_shape, table_top=True)
