@@ -69,33 +69,34 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         abs_d = np.abs(d_near)
         # measure from the face itself: the fitted line may lean toward a recessed door's
         # leaf, and a real wall bends by a few centimetres
-        on = abs_d < 0.12
+        on = np.flatnonzero(abs_d < 0.12)   # (indices: faster than masks on large arrays)
         face = _face_fit(s_near[on], d_near[on], z_near[on], p, s_min, s_max)
         rel = d_near - face(s_near)          # from the face, not the fitted line
         lo, hi = w.s0 - 1.0, w.s1 + 1.0      # an opening may reach past the seen ends
         # the face lies within 12 cm of the line: the tests below, all within 1.3 metres of
         # it, need only the returns within 1.45 metres (and 0.2 the face's own spread)
-        work = (abs_d < 1.45) & (s_near >= lo) & (s_near <= hi)
+        work = np.flatnonzero((abs_d < 1.45) & (s_near >= lo) & (s_near <= hi))
         s, z, d = s_near[work], z_near[work], rel[work]
         nb = max(1, int(np.ceil((hi - lo) / BIN_M)))
         col = np.clip(((s - lo) / BIN_M).astype(int), 0, nb - 1)
         # a (column, height) bin is wall when its returns lie, on average, on the wall's face
         # (a closed door's leaf stands a few centimetres behind it)
-        close = np.abs(d) < 0.15
+        close = np.flatnonzero(np.abs(d) < 0.15)
         zb = np.clip((z / 0.1).astype(int), 0, 29)
-        key = col[close] * 30 + zb[close]
+        cells = col * 30 + zb
+        key = cells[close]
         n = np.bincount(key, minlength=nb * 30)
         mean_d = np.bincount(key, weights=d[close], minlength=nb * 30) / np.maximum(n, 1)
-        in_plane = _in_plane(rel[abs_d < 0.2], p)
+        in_plane = _in_plane(np.compress(abs_d < 0.2, rel), p)
         occ = ((n > 0) & (np.abs(mean_d) < in_plane)).reshape(nb, 30)
         # a column filled top to bottom with returns before the face is an open leaf's edge
         # (one filled beyond it was seen through an opening: a leaf swung away, the room
         # beyond; within a wall's thickness behind it, a jamb's reveal at the opening's end)
-        cells = col * 30 + zb
         ahead = (d > 0.08) & (d < 1.3)
         reveal_d = (d < -0.08) & (d > -REVEAL_M)
-        filled = _filled(np.bincount(cells[ahead], minlength=nb * 30).reshape(nb, 30))
-        reveal = _filled(np.bincount(cells[reveal_d], minlength=nb * 30).reshape(nb, 30))
+        filled = _filled(np.bincount(np.compress(ahead, cells), minlength=nb * 30).reshape(nb, 30))
+        reveal = _filled(np.bincount(np.compress(reveal_d, cells),
+                                     minlength=nb * 30).reshape(nb, 30))
         seen = occ.any(axis=1) | filled
         # a column is a door column when the wall is missing from 0.15 m to door_gap_top_m
         # (two stray bins allowed: a leaf's few returns can average onto the face); a wall
@@ -139,7 +140,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if float(np.hypot(*centre)) > p.max_range_m:
                 continue                     # too sparse that far to tell a door from a gap
             # the door's own returns and its jambs' (all _door_state looks at)
-            m = (s_near > s0 - 0.15) & (s_near < s1 + 0.15)
+            m = np.flatnonzero((s_near > s0 - 0.15) & (s_near < s1 + 0.15))
             state, confidence = _door_state(zbuf, w, s_near[m], rel[m], z_near[m], s0, s1,
                                             crossing, p)
             if state is None or (state == "unknown" and lintel[a0:a1].mean() < 0.5):
@@ -164,7 +165,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # below a metre and a half, what stands right before the wall (a sideboard, a
         # radiator) hides the wall under a sill as well as shows it
         fr = (d > 0.05) & (d < 0.6)
-        before = np.bincount(col[fr] * 30 + zb[fr], minlength=nb * 30).reshape(nb, 30) > 0
+        before = np.bincount(np.compress(fr, cells), minlength=nb * 30).reshape(nb, 30) > 0
         solid = occ_s.copy()
         solid[:, :15] |= _spread(before)[:, :15]
         sill = _sills(solid, p)
@@ -201,7 +202,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             if shadow is None:
                 # the face lies within 12 cm of the line: what may stand 0.1 metres before it
                 m = (d_near > -0.02) & (d_near < w.offset - 0.18)
-                front = m & (rel > 0.1) & (rel < w.offset - 0.3)
+                front = np.flatnonzero(m & (rel > 0.1) & (rel < w.offset - 0.3))
                 shadow = _bins_of(_on_wall(w.offset, d_near[front], s_near[front],
                                            z_near[front], zbuf.height), lo, nb)
             if shadow[a0:a1, rows].mean() > p.window_shadow:
@@ -349,7 +350,7 @@ def _face_fit(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams, s_m
     dh = d[high]
     n = np.bincount(b, minlength=nb)
     mean = np.bincount(b, weights=dh, minlength=nb) / np.maximum(n, 1)
-    ok = np.abs(dh - mean[b]) < FACE_FIT_M                  # trim once around the mean
+    ok = np.flatnonzero(np.abs(dh - mean[b]) < FACE_FIT_M)  # trim once around the mean
     n = np.bincount(b[ok], minlength=nb)
     mean = np.bincount(b[ok], weights=dh[ok], minlength=nb) / np.maximum(n, 1)
     good = n >= 5
@@ -366,7 +367,7 @@ def _in_plane(d: np.ndarray, p: OpeningParams) -> float:
     face's own spread (robust, from the returns near it) on a rough or noisy real wall, at
     most ``in_plane_max_m``."""
     off = np.abs(d)
-    off = off[off < 0.08]
+    off = np.compress(off < 0.08, off)
     if len(off) < 20:
         return p.in_plane_m
     spread = 1.4826 * float(np.median(off))
