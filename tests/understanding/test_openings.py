@@ -104,3 +104,31 @@ def test_a_window_over_a_sideboard_is_a_window():
                                           windows[0]["center"][1]) < 0.5
     assert model_of(objects=[sideboard])["windows"] == []
 
+
+
+def test_an_open_door_whose_leaf_swung_away_is_seen_through_it():
+    # the leaf stands turned away beyond the side wall (y = 0, 3 m to the right): the returns
+    # on it, behind the wall's line, show the opening, they do not hide it
+    door = {"type": "door", "wall": 0, "at": 3.0, "width": 0.9, "state": "open", "swing": "out",
+            "angle": 45}
+    doors = model_of(openings=[door])["doors"]
+    assert len(doors) == 1 and doors[0]["state"] == "open"
+    assert np.hypot(doors[0]["center"][0] - 2.0, doors[0]["center"][1] + 3.0) < 0.15
+    assert abs(doors[0]["width"] - 0.9) <= 0.1
+
+
+def test_a_window_seen_at_a_slant_is_one_window_of_its_width():
+    # 1.2 m of glass 4 m along the side wall: its far columns are sparse, not door columns
+    window = {"type": "window", "wall": 0, "at": 6.0, "width": 1.2, "sill": 0.8, "top": 1.7}
+    windows = model_of(openings=[window])["windows"]
+    assert len(windows) == 1
+    assert np.hypot(windows[0]["center"][0] - 5.0, windows[0]["center"][1] + 3.0) < 0.1
+    assert abs(windows[0]["width"] - 1.2) <= 0.15 and windows[0]["sill_height"] == 0.8
+
+
+def test_the_beams_crossings_from_known_distances_are_those_from_the_returns():
+    w = WallSegment(0, np.array([-1.0, 0.0]), 3.0, np.array([0.0, -1.0]), -2.0, 2.0, 2.6)
+    pts = np.random.default_rng(3).uniform([0.0, -3.0, 0.0], [7.0, 3.0, 2.5], (500, 3))
+    d, s = pts[:, :2] @ w.normal + w.offset, pts[:, :2] @ w.direction
+    assert np.allclose(openings.beam_crossings(w, pts, 0.75, 0.1, d, s, pts[:, 2]),
+                       openings.beam_crossings(w, pts, 0.75))
