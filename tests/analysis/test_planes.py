@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from app.analysis.planes import _Scores, detect_planes, fit_plane
+from app.analysis.planes import _cross, _Scores, detect_planes, fit_plane
 from app.config import load_config
 
 
@@ -106,3 +106,9 @@ def test_each_plane_holds_every_point_left_near_it_when_refit_on_a_subset() -> N
         assert np.array_equal(p.inliers, np.flatnonzero(near & left))
         left[p.inliers] = False
     assert len(planes) == 4
+
+
+def test_the_cross_products_are_numpys_bit_for_bit() -> None:
+    rng = np.random.default_rng(9)
+    u, v = rng.normal(size=(1000, 3)) * 5, rng.normal(size=(1000, 3))
+    assert np.array_equal(_cross(u, v), np.cross(u, v))
