@@ -107,6 +107,11 @@ BEARING_STEP_DEG = 5.0    # a floor they miss gives way to a lower one they meet
 BEFORE_SHARE = 0.7        # ... on this share of the bearings (sectors this wide) both are seen
 BAND_SUPPORT_SHARE = 0.4  # ... or holding this share of its support
 WALL_BELOW_M = 0.25       # wall returns this far below a level surface: it is no floor
+WALL_THROUGH_MIN = 3      # ... a wall with this many sampled returns below and above runs on
+BLIND_FOOT_DEG = 30.0     # a sensor whose lowest rays look less far down sees no floor at its foot
+THROUGH_AREA_M2 = 3.5     # ... a floor a wall runs through covers this (cells AREA_CELL_M wide)
+STAND_M = 0.1             # a wall whose lowest returns lie this near a level surface stands on it
+AREA_CELL_M = 0.5
 FLOOR_SHARE = 0.3         # ... or holding less than this share of the returns below the scanner
 BELOW_SHARE = 0.2         # a floor with this share of its support below it may be a table top
 CEILING_ABOVE_M = 0.3     # a level plane this far above the scanner is a ceiling
@@ -132,17 +137,19 @@ def _supports(points: np.ndarray, plane: Plane, radii: tuple[float, ...]) -> lis
     return [int(round(np.count_nonzero(d2 < r * r) * scale)) for r in radii]
 
 
-def _wall_points(points: np.ndarray, planes: list[Plane], up: np.ndarray,
-                 tolerance_deg: float) -> tuple[np.ndarray, float]:
+def _wall_sample(points: np.ndarray, planes: list[Plane], up: np.ndarray,
+                 tolerance_deg: float) -> tuple[np.ndarray, float, np.ndarray]:
     """The returns on the planes within ``tolerance_deg`` of vertical (walls): at most
-    SAMPLE_POINTS of them evenly spaced, ``(K, 3)``, and how many returns each stands for."""
+    SAMPLE_POINTS of them evenly spaced, ``(K, 3)``, how many returns each stands for, and
+    the index in ``planes`` of each one's wall."""
     sin_v = np.sin(np.deg2rad(tolerance_deg))
-    idx = [p.inliers for p in planes if abs(float(p.normal @ up)) < sin_v]
-    if not idx:
-        return np.zeros((0, 3)), 1.0
-    every = np.concatenate(idx)
+    walls = [k for k, p in enumerate(planes) if abs(float(p.normal @ up)) < sin_v]
+    if not walls:
+        return np.zeros((0, 3)), 1.0, np.zeros(0, dtype=np.int64)
+    every = np.concatenate([planes[k].inliers for k in walls])
+    label = np.repeat(walls, [len(planes[k].inliers) for k in walls])
     pick = _spaced(len(every), SAMPLE_POINTS)
-    return points[every[pick]], len(every) / len(pick)
+    return points[every[pick]], len(every) / len(pick), label[pick]
 
 
 def band_radius(height: float, lowest_deg: float) -> float:
@@ -153,7 +160,7 @@ def band_radius(height: float, lowest_deg: float) -> float:
 
 
 def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest: float,
-            cfg: AnalysisConfig, walls: tuple[np.ndarray, float]) -> int | None:
+            cfg: AnalysisConfig, walls: tuple[np.ndarray, float, np.ndarray]) -> int | None:
     """The floor among the candidate planes, or None.
 
     A candidate needs enough support near the scanner's foot (within :func:`near_radius`),
@@ -164,9 +171,20 @@ def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest:
     :func:`band_radius`) and a lower one they meet holds BAND_SUPPORT_SHARE of its support or
     lies before it along its bearings: then that one (a camera's view of a platform ahead or
     beside, larger than the floor seen before it).
+
+    A sensor whose lowest rays look less than BLIND_FOOT_DEG below level (a lidar) sees no
+    floor near its foot, only a ring of it farther out, so the support tells less: there
+    SEARCH_MIN_POINTS suffice, and a candidate through which a wall runs on, more than
+    WALL_BELOW_M both above and below it (a table top, a bed or a stair's tread, with the
+    walls' lower parts seen beyond it), is no floor unless it covers THROUGH_AREA_M2 (the
+    floor beside a pit along a wall has that wall running on down), and even then, unless
+    more walls stand on it than run on through it, gives way to the largest lower one that
+    no wall runs through: the floor the walls stand on, a few returns of the lowest ring
+    that reach it beyond the furniture.
     """
-    need = max(SEARCH_MIN_POINTS, cfg.min_plane_points // 4)
-    wall_pts, weight = walls
+    blind = lowest < BLIND_FOOT_DEG
+    need = SEARCH_MIN_POINTS if blind else max(SEARCH_MIN_POINTS, cfg.min_plane_points // 4)
+    wall_pts, weight, _ = walls
     scored = []
     for i in cands:
         p = oriented[i]
@@ -174,19 +192,43 @@ def _choose(points: np.ndarray, oriented: list[Plane], cands: list[int], lowest:
                                         band_radius(p.offset, lowest)))
         if n < need:
             continue
-        if np.count_nonzero(wall_pts @ p.normal + p.offset < -WALL_BELOW_M) * weight > n:
+        under = np.count_nonzero(wall_pts @ p.normal + p.offset < -WALL_BELOW_M) * weight
+        if under > n:
             continue
-        scored.append((n, -p.offset, i, band >= need))
+        through, stand = _walls_at(p, walls) if blind else (0, 0)
+        if through and _area(points[p.inliers], p.normal) < THROUGH_AREA_M2:
+            continue
+        scored.append((n, -p.offset, i, band >= need, 0 < through >= stand))
     if not scored:
         return None
-    n, neg_offset, i, met = max(scored)
+    n, neg_offset, i, met, cut = max(scored)
     if not met:
         lower = [s for s in scored if s[3] and s[1] < neg_offset
                  and (s[0] >= BAND_SUPPORT_SHARE * n
                       or _before(points, oriented[s[2]], oriented[i]))]
         if lower:
             return max(lower)[2]
+    if cut:
+        lower = [s for s in scored if s[1] < neg_offset - WALL_BELOW_M
+                 and not _walls_at(oriented[s[2]], walls)[0]]
+        if lower:
+            return max(lower)[2]
     return i
+
+
+def _walls_at(plane: Plane, walls: tuple[np.ndarray, float, np.ndarray]) -> tuple[int, int]:
+    """How many walls run on through ``plane`` (WALL_THROUGH_MIN of their sampled returns
+    more than WALL_BELOW_M below it and as many more than that above it) and how many stand
+    on it (as many within STAND_M of it, fewer below)."""
+    wall_pts, _, label = walls
+    if not len(label):
+        return 0, 0
+    h = wall_pts @ plane.normal + plane.offset
+    n = int(label.max()) + 1
+    below = np.bincount(label[h < -WALL_BELOW_M], minlength=n) >= WALL_THROUGH_MIN
+    above = np.bincount(label[h > WALL_BELOW_M], minlength=n) >= WALL_THROUGH_MIN
+    at = np.bincount(label[np.abs(h) < STAND_M], minlength=n) >= WALL_THROUGH_MIN
+    return int(np.count_nonzero(below & above)), int(np.count_nonzero(at & ~below))
 
 
 def _nearest_by_bearing(points: np.ndarray, plane: Plane, x: np.ndarray,
@@ -247,12 +289,13 @@ def _structural_up(planes: list[Plane], up: np.ndarray) -> list[np.ndarray]:
 def _search_level(points: np.ndarray, idx: np.ndarray, up: np.ndarray,
                   normals: list[np.ndarray], walls: tuple[np.ndarray, float],
                   cfg: AnalysisConfig,
-                  rng: np.random.Generator) -> tuple[np.ndarray, float, np.ndarray] | None:
+                  rng: np.random.Generator) -> tuple[np.ndarray, float, np.ndarray, bool] | None:
     """The best near-level plane through the points ``idx``: RANSAC whose hypotheses are
     triples drawn anywhere, triples drawn within one SEARCH_CELL_M cell (a sparse ring of a
     lidar's returns on the ground), and the structure's normals through single points (a
     short arc of floor that fixes the height but not the tilt). Returns the normal (along
-    ``up``), the offset and the inliers (indices into ``points``), or None."""
+    ``up``), the offset, the inliers (indices into ``points``) and whether they make a
+    surface, not a slab through scattered returns (SURFACE_CONTRAST), or None."""
     m = len(idx)
     pts = points[idx]
     h = cfg.ransac_iterations
@@ -307,24 +350,39 @@ def _search_level(points: np.ndarray, idx: np.ndarray, up: np.ndarray,
         if inl.sum() < 3:
             return None
         q = pts[inl]
-        flat = q - np.outer(q @ normal, normal)
-        spread = np.linalg.eigvalsh(np.cov(flat.T)) if len(q) > 3 else np.zeros(3)
-        if np.sqrt(max(spread[1], 0.0)) >= MIN_SPREAD_M:
+        if not _narrow(q, normal):
             n2, o2 = fit_plane(q)
             if n2 @ up < 0:
                 n2, o2 = -n2, -o2
             if n2 @ ref >= np.cos(np.deg2rad(tol)):
                 normal, offset = n2, o2
-        else:
+        else:       # too narrow to tell its tilt: the structure's, when it tells
+            normal = ref if normals else normal
             offset = float(-np.median(q @ normal))
         inl = np.abs(pts @ normal + offset) < cfg.ransac_distance_m
     # a surface, not a slab through scattered returns: denser on it than in the slabs beside
     # it (twice as thick together)
     dist = np.abs(pts @ normal + offset)
     beside = np.count_nonzero((dist >= cfg.ransac_distance_m) & (dist < 3 * cfg.ransac_distance_m))
-    if inl.sum() < SURFACE_CONTRAST * beside / 2:
-        return None
-    return normal, offset, idx[inl]
+    surface = bool(inl.sum() >= SURFACE_CONTRAST * beside / 2)
+    return normal, offset, idx[inl], surface
+
+
+def _area(pts: np.ndarray, normal: np.ndarray) -> float:
+    """The area, square metres, of the AREA_CELL_M cells the points cover on their plane."""
+    x, y = _level_axes(normal)
+    cells = np.floor(np.stack([pts @ x, pts @ y], axis=1) / AREA_CELL_M).astype(np.int64)
+    return float(len(np.unique(cells, axis=0)) * AREA_CELL_M**2)
+
+
+def _narrow(pts: np.ndarray, normal: np.ndarray) -> bool:
+    """Whether the points, flattened along ``normal``, spread less than MIN_SPREAD_M (one
+    standard deviation) across their narrower direction: too narrow to fit a tilt to."""
+    if len(pts) <= 3:
+        return True
+    flat = pts - np.outer(pts @ normal, normal)
+    spread = np.linalg.eigvalsh(np.cov(flat.T))
+    return bool(np.sqrt(max(spread[1], 0.0)) < MIN_SPREAD_M)
 
 
 def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest: float,
@@ -355,7 +413,7 @@ def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest
     below = [i for i, p in enumerate(oriented)
              if p.offset >= cfg.min_sensor_height_m and float(p.normal @ up) >= cos_w]
     chosen = _choose(points, oriented, below, lowest, cfg,
-                     _wall_points(points, planes, up, cfg.vertical_tolerance_deg))
+                     _wall_sample(points, planes, up, cfg.vertical_tolerance_deg))
     height = points @ up
     # the up hint may be SEARCH_DEG off: walls are what lies within that of vertical
     sin_v = np.sin(np.deg2rad(SEARCH_DEG))
@@ -375,7 +433,7 @@ def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest
         if under < BELOW_SHARE * _supports(points, p, (radius,))[0] \
                 and len(p.inliers) >= FLOOR_SHARE * free_n:
             return planes
-    walls = _wall_points(points, planes, up, SEARCH_DEG)
+    walls = _wall_sample(points, planes, up, SEARCH_DEG)[:2]
     free = low & ~on_wall
     normals = _structural_up(planes, up)
     rng = np.random.default_rng(cfg.seed + 7919)
@@ -387,8 +445,10 @@ def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest
         found = _search_level(points, idx, up, normals, walls, cfg, rng)
         if found is None or len(found[2]) < SEARCH_MIN_POINTS:
             break
-        normal, offset, inliers = found
+        normal, offset, inliers, surface = found
         free[inliers] = False
+        if not surface:         # a slab through scattered returns: look past it
+            continue
         # the planes that are slivers of this surface (most of their points on it) are it
         keep, absorbed = [], [inliers]
         for p in out:
@@ -443,7 +503,7 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
 
     if lowest is None:
         lowest = lowest_ray_deg(points, up)
-    walls = _wall_points(points, planes, up, cfg.vertical_tolerance_deg)
+    walls = _wall_sample(points, planes, up, cfg.vertical_tolerance_deg)
 
     def best(cands: list[int]) -> int | None:
         return _choose(points, oriented, cands, lowest, cfg, walls)
@@ -465,13 +525,18 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
     if chosen is not None:
         roles[chosen] = "floor"
         p = oriented[chosen]
-        # refit on its points near the foot (at most SAMPLE_POINTS of them, evenly spaced)
+        # refit on its points near the foot (at most SAMPLE_POINTS of them, evenly spaced);
+        # a narrow strip of them (a lidar's ring on the floor) keeps the plane's tilt
         pts = points[p.inliers[_spaced(len(p.inliers), SAMPLE_POINTS)]]
         rel = pts + p.offset * p.normal
         rel -= np.outer(rel @ p.normal, p.normal)
         near = np.einsum("ij,ij->i", rel, rel) < (near_radius(p.offset, lowest)
                                                   + NEAR_RADIUS_M) ** 2
-        normal, offset = fit_plane(pts[near] if near.sum() >= 50 else pts)
+        pts = pts[near] if near.sum() >= 50 else pts
+        if _narrow(pts, p.normal):
+            normal, offset = p.normal, float(-np.median(pts @ p.normal))
+        else:
+            normal, offset = fit_plane(pts)
         if normal @ up < 0:
             normal, offset = -normal, -offset
         floor = Floor(normal=normal, offset=offset, kind=kind, plane=chosen,

@@ -34,6 +34,10 @@ def _simulated(profile: str, seed: int):
     ("lidar16", 24, "a pavement with people: the slivers of the rings lie above the ground"),
     ("lidar16", 2, "a furnished room: a table top holds more returns than the floor"),
     ("lidar16", 10, "a room 5 degrees off level: the floor's few returns near the walls"),
+    ("lidar16", 12, "a bed the walls run on through holds more returns than the floor"),
+    ("lidar16", 40, "the first level slab searched is scattered returns: the search looks on"),
+    ("lidar16", 89, "a hall: the floor seen in one narrow strip, too narrow to tilt it"),
+    ("lidar64", 67, "a drop-off along a wall: the wall runs on below the floor"),
     ("depth-camera", 6, "a camera 15 degrees off level before a raised platform"),
 ])
 def test_the_floor_of_a_sensor_is_found_at_its_height(profile, seed, what):
@@ -43,10 +47,11 @@ def test_the_floor_of_a_sensor_is_found_at_its_height(profile, seed, what):
     assert np.degrees(np.arccos(min(1.0, float(a.floor.normal @ normal)))) < 3.0, what
 
 
-@pytest.mark.parametrize("seed", [16, 29])
+@pytest.mark.parametrize("seed", [16, 29, 77])
 def test_no_floor_is_claimed_where_no_ray_reaches_it(seed):
-    """A 16-beam lidar 1.7 m up in a small room: its lowest ring meets the walls, not the
-    floor, so no floor is found (rather than one made of the rings on the walls)."""
+    """A 16-beam lidar 1.7 m up in a small room or a corridor: its lowest ring meets the
+    walls, not the floor, so no floor is found (rather than one made of the rings on the
+    walls, or of a stair's tread the corridor's walls run on through)."""
     a, _, _ = _simulated("lidar16", seed)
     assert a.floor is None
 
@@ -83,6 +88,57 @@ def test_a_table_top_is_no_floor_when_the_walls_go_on_below_it(config):
     a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "table"})
     assert a.floor is not None
     assert a.floor.offset == pytest.approx(1.7, abs=0.02)
+
+
+def _hall(floor: np.ndarray, extra: np.ndarray, pit_x: float | None = None) -> np.ndarray:
+    """A 14 x 14 m hall seen as a lidar 1.7 m up sees it (its lowest returns on the walls'
+    feet 7 m off, 14 degrees down): walls from the floor to 1 m above the sensor, the wall at
+    x = 7 going on down 1 m into a pit beyond ``pit_x`` when given, plus ``floor`` and
+    ``extra`` returns."""
+    rng = np.random.default_rng(4)
+    n = 8000
+    s = rng.uniform(-7.0, 7.0, n)
+    side = rng.integers(0, 4, n)
+    bottom = np.where((side == 0) & (pit_x is not None), -2.7, -1.7)
+    z = bottom + rng.uniform(0.0, 1.0, n) * (1.0 - bottom)
+    walls = np.stack([np.where(side == 0, 7.0, np.where(side == 1, -7.0, s)),
+                      np.where(side == 2, 7.0, np.where(side == 3, -7.0, s)), z], axis=1)
+    pts = np.concatenate([walls, floor, extra])
+    return pts + rng.normal(0.0, 0.005, pts.shape)
+
+
+def _ring(r0: float, r1: float, z: float, n: int, max_x: float = np.inf) -> np.ndarray:
+    """``n`` returns on a level ring ``r0`` to ``r1`` from the foot at height ``z`` (those
+    with x below ``max_x``)."""
+    rng = np.random.default_rng(6)
+    r = rng.uniform(r0, r1, n)
+    az = rng.uniform(0.0, 2 * np.pi, n)
+    pts = np.stack([r * np.cos(az), r * np.sin(az), np.full(n, z)], axis=1)
+    return pts[pts[:, 0] < max_x]
+
+
+def test_a_lidar_takes_the_floor_the_walls_stand_on_not_a_bed_they_run_through(config):
+    """A lidar's lowest ring meets the floor only 6.3 m off, in a thin ring of a few returns;
+    a bed 0.5 m high nearer by (from 4.5 m, where that ring meets its level) holds five times
+    as many, and the walls run on through its level down to the floor: the floor is the
+    surface they stand on."""
+    pts = _hall(_ring(6.3, 6.9, -1.7, 400), _disc((5.6, 0.0), 1.1, -1.2, 2000))
+    a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "bed"})
+    assert a.floor is not None
+    assert a.floor.offset == pytest.approx(1.7, abs=0.03)
+
+
+def test_a_lidar_keeps_the_floor_beside_a_pit_along_a_wall(config):
+    """The same hall with a pit 1 m deep along the wall at x = 7: that wall runs on below the
+    floor, but the three others stand on it, so the floor stays the floor (its pit is a drop,
+    not the floor under a table top)."""
+    rng = np.random.default_rng(7)
+    pit = np.stack([rng.uniform(5.2, 6.9, 1500), rng.uniform(-6.9, 6.9, 1500),
+                    np.full(1500, -2.7)], axis=1)
+    pts = _hall(_ring(4.0, 6.9, -1.7, 4000, max_x=5.0), pit, pit_x=5.0)
+    a = pipeline.analyze(pts, config.analysis, source={"kind": "file", "name": "pit"})
+    assert a.floor is not None
+    assert a.floor.offset == pytest.approx(1.7, abs=0.03)
 
 
 def test_the_floor_is_where_the_lowest_rays_meet_it_not_a_larger_platform_ahead(config):
