@@ -308,8 +308,7 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
         params = a.context["detector_params"] = detector_params(cfg)
     p = params.objects
     obj, obj_plane = _object_returns(a, cfg, p)
-    items: list[dict[str, Any]] = []
-    hazards: list[tuple] = []
+    found: list[tuple[dict[str, Any], list[tuple]]] = []
     if len(obj) >= MIN_POINTS:
         cells = _Cells(obj[:, :2])
         edges = cells.pairs([(0, 1), (1, 0), (1, 1), (1, -1)])       # 8-connected
@@ -354,13 +353,49 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
                     part_shape = replace(part_shape, beside=beside)
                 item, hz = _object_item(part, part_shape, p, planar)
                 if item is not None:
-                    items.append(item)
-                    hazards += hz
+                    found.append((item, hz))
+    items, hazards = [], []
+    for item, hz in _without_legs(found, p):
+        items.append(item)
+        hazards += hz
     items.sort(key=lambda it: it["distance"])
     for k, it in enumerate(items, 1):
         it["id"] = f"object-{k}"
     a.model["objects"] = items
     a.context["object_hazards"] = hazards
+
+
+LEG_REACH_M = 0.1            # a post this near a table's top, under it, is one of its legs
+
+
+def _without_legs(found: list[tuple[dict[str, Any], list[tuple]]],
+                  p: ObjectParams) -> list[tuple[dict[str, Any], list[tuple]]]:
+    """The objects (each with its hazards) without the legs of the tables and desks among
+    them: a post at most ``leg_m`` across, lower than a table's top and under it (within
+    ``LEG_REACH_M`` of its footprint), is a leg seen apart (the top hid its upper part), not
+    a thing of its own nor a low obstacle of its own: the table is one."""
+    tops = [it for it, _ in found if it["class"] in ("table", "desk")]
+    if not tops:
+        return found
+    out = []
+    for item, hz in found:
+        length, width, height = item["size"]
+        if length <= p.leg_m and width <= p.leg_m and item["class"] not in ("table", "desk") \
+                and any(height < t["size"][2] and _under(item["center"], t) for t in tops):
+            continue
+        out.append((item, hz))
+    return out
+
+
+def _under(xy: list[float], top: dict[str, Any]) -> bool:
+    """Whether a floor position lies under a found top (its footprint, ``LEG_REACH_M``
+    wider each way)."""
+    yaw = np.radians(top["yaw_deg"])
+    rel = np.asarray(xy) - np.asarray(top["center"])
+    u = rel @ np.array([np.cos(yaw), np.sin(yaw)])
+    v = rel @ np.array([-np.sin(yaw), np.cos(yaw)])
+    return bool(abs(u) <= top["size"][0] / 2 + LEG_REACH_M
+                and abs(v) <= top["size"][1] / 2 + LEG_REACH_M)
 
 
 MERGE_GAP_CELLS = 2          # clusters this close (10 cm; 25 cm when tall) ...

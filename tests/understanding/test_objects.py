@@ -385,3 +385,14 @@ def test_shelves_side_by_side_are_split_with_their_lower_half_hidden(p):
     assert len(ob._side_by_side(hidden, ob.shape_of(hidden, tall_m=p.tall_part_m), p)) == 2
     one = _shelf_row(3.0, [-0.9, 0.9], z0=0.75)
     assert len(ob._side_by_side(one, ob.shape_of(one, tall_m=p.tall_part_m), p)) == 1
+
+
+def test_a_leg_seen_apart_under_a_table_is_the_table_a_box_beside_it_is_not(p):
+    table = {"class": "table", "center": [3.0, 0.0], "size": [1.4, 0.8, 0.74], "yaw_deg": 0.0}
+    leg = {"class": "box", "center": [2.35, 0.35], "size": [0.05, 0.05, 0.34], "yaw_deg": 0.0}
+    box = {"class": "box", "center": [2.0, 1.0], "size": [0.06, 0.05, 0.3], "yaw_deg": 0.0}
+    found = [(table, []), (leg, [("low_obstacle",)]), (box, [("low_obstacle",)])]
+    kept = [it for it, _ in ob._without_legs(found, p)]
+    assert kept == [table, box]
+    # no table: a post is a post
+    assert len(ob._without_legs(found[1:], p)) == 2
