@@ -68,9 +68,13 @@ class _Shadow:
 
     def __init__(self, user_points: np.ndarray):
         self.near = np.full((len(self.BANDS), int(360 / self.BIN_DEG)), np.inf)
+        z = user_points[:, 2]
+        band = np.flatnonzero((z > self.BANDS[0][0]) & (z < self.BANDS[-1][1]))
+        xy = user_points[band, :2]              # every band's bearings and ranges at once
+        bins, rng, z = self._bins(xy), np.hypot(xy[:, 0], xy[:, 1]), z[band]
         for k, (z0, z1) in enumerate(self.BANDS):
-            xy = user_points[(user_points[:, 2] > z0) & (user_points[:, 2] < z1), :2]
-            np.minimum.at(self.near[k], self._bins(xy), np.hypot(xy[:, 0], xy[:, 1]))
+            m = np.flatnonzero((z > z0) & (z < z1))
+            np.minimum.at(self.near[k], bins[m], rng[m])
 
     def _bins(self, xy: np.ndarray) -> np.ndarray:
         az = np.degrees(np.arctan2(xy[:, 1], xy[:, 0])) % 360.0
@@ -181,12 +185,12 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
     min_top = cfg.wall_min_top_m if ceiling is None else ceiling - cfg.wall_ceiling_gap_m
     lines = []
     tall = []
-    for idx in plane_inliers:
-        xy = user_points[idx, :2]
-        normal, offset = _line(xy)
-        s = xy @ np.array([-normal[1], normal[0]])
+    taken = [user_points[idx] for idx in plane_inliers]     # each plane's returns, once
+    for on in taken:
+        normal, offset = _line(on[:, :2])
+        s = on[:, :2] @ np.array([-normal[1], normal[0]])
         lines.append((normal, offset, float(s.min()), float(s.max())))
-        tall.append(float(np.percentile(user_points[idx, 2], 99)) >= min_top)
+        tall.append(float(np.percentile(on[:, 2], 99)) >= min_top)
     # only wall-high planes are merged: a shelf's front before a wall stays an object
     group = [g if tall[k] and tall[g] else k
              for k, g in enumerate(merge_parallel(lines, cfg))]
@@ -196,7 +200,8 @@ def wall_segments(user_points: np.ndarray, plane_inliers: list[np.ndarray],
         members = sorted((k for k in range(len(group)) if group[k] == g),
                          key=lambda k: -len(plane_inliers[k]))
         pids = tuple(plane_ids[k] for k in members)
-        pts = user_points[np.concatenate([plane_inliers[k] for k in members])]
+        pts = taken[members[0]] if len(members) == 1 \
+            else user_points[np.concatenate([plane_inliers[k] for k in members])]
         normal, offset = lines[members[0]][:2]
         if len(members) > 1:                # refit on the pooled main face
             normal, offset = _line(pts[:, :2])
