@@ -139,6 +139,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
             centre = -w.offset * w.normal + (s0 + s1) / 2 * w.direction
             if float(np.hypot(*centre)) > p.max_range_m:
                 continue                     # too sparse that far to tell a door from a gap
+            if _sill_across(n.reshape(nb, 30)[a0:a1]):
+                continue                     # a window's sill across the gap: no door
             # the door's own returns and its jambs' (all _door_state looks at)
             m = np.flatnonzero((s_near > s0 - 0.15) & (s_near < s1 + 0.15))
             state, confidence = _door_state(zbuf, w, s_near[m], rel[m], z_near[m], s0, s1,
@@ -238,6 +240,16 @@ def _params(a: Analysis, cfg: AnalysisConfig) -> OpeningParams:
     if params is None:
         params = a.context["detector_params"] = detector_params(cfg)
     return params.openings
+
+
+def _sill_across(counts: np.ndarray) -> bool:
+    """Whether a gap's layout columns (return counts near the face, 0.1 m rows) show a
+    window's sill: returns across most of its width in one row between 0.3 and 1.6 metres
+    high, and almost none from 0.2 to 0.7 metres above it (a door's gap has nothing across
+    it there; a leaf, closed or turned, fills many rows)."""
+    across = (counts[:, 3:21] > 0).mean(axis=0)        # rows 0.3 .. 2.1 m
+    above = np.array([across[r + 2:r + 7].max() for r in range(13)])
+    return bool(np.any((across[:13] >= 0.6) & (above < 0.2)))
 
 
 def _filled(counts: np.ndarray) -> np.ndarray:
