@@ -83,13 +83,13 @@ def hazard_types_at(level: int) -> tuple[str, ...]:
 
 ObjectClass = Literal["chair", "table", "desk", "sofa", "cupboard", "shelf", "bin", "lamp",
                       "person", "pole", "bench", "box", "bed", "wardrobe", "nightstand",
-                      "unknown"]
+                      "sign", "unknown"]
 """The classes the object detector gives (``scene-model.md`` lists the first twelve; the
 schema allows any string): each a class of the simulator's scenes, or ``unknown``."""
 
 OBJECT_CLASSES: tuple[str, ...] = ("chair", "table", "desk", "sofa", "cupboard", "shelf", "bin",
                                    "lamp", "person", "pole", "bench", "box", "bed", "wardrobe",
-                                   "nightstand", "unknown")
+                                   "nightstand", "sign", "unknown")
 """The object classes, each with a phrase ``object.<class>`` in every catalogue."""
 
 Severity = Literal["urgent", "warning", "info"]

@@ -58,6 +58,7 @@ low_obstacle:
   bed: Low bed
   wardrobe: Low wardrobe
   nightstand: Low night stand
+  sign: Low sign
 stair_count: {one: "{n} step", other: "{n} steps"}
 # a ramp's gradient, after its distance and direction
 gradient: "{n} percent slope"
@@ -82,6 +83,7 @@ object:
   bed: Bed
   wardrobe: Wardrobe
   nightstand: Night stand
+  sign: Sign
   unknown: Object
 
 # Structure.

@@ -49,6 +49,7 @@ low_obstacle:
   bed: Cama baja
   wardrobe: Armario bajo
   nightstand: Mesita baja
+  sign: Letrero bajo
 stair_count: {one: "{n} escalón", other: "{n} escalones"}
 # a ramp's gradient, after its distance and direction
 gradient: "pendiente del {n} por ciento"
@@ -72,6 +73,7 @@ object:
   bed: Cama
   wardrobe: Armario
   nightstand: Mesita de noche
+  sign: Letrero
   unknown: Objeto
 
 wall: Pared

@@ -49,6 +49,7 @@ low_obstacle:
   bed: Lav seng
   wardrobe: Lavt skap
   nightstand: Lavt nattbord
+  sign: Lavt skilt
 stair_count: {one: "{n} trinn", other: "{n} trinn"}
 # a ramp's gradient, after its distance and direction
 gradient: "{n} prosent stigning"
@@ -72,6 +73,7 @@ object:
   bed: Seng
   wardrobe: Klesskap
   nightstand: Nattbord
+  sign: Skilt
   unknown: Gjenstand
 
 wall: Vegg

@@ -33,6 +33,9 @@ THROUGH_FROM_M = 0.25        # seen through an open door: this far beyond the wa
 THROUGH_BELOW_M = 1.8        # ... and below this height (its lintel, its leaf's top are not)
 FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
 BED_PART_M = 1.2             # a low top this long on solid sides is (part of) a bed
+SIGN_THICK_M = 0.1           # a sign is a board this thin at most ...
+SIGN_MIN_M = 0.3             # ... from this long ...
+SIGN_MAX_M = 1.5             # ... to this long, hung up high
 PERSON_SIDE_M = 0.35         # a person seen side on is this long at most (head as wide) ...
 PERSON_THICK_M = 0.12        # ... and this thick at least, all the way up (no stem, no board)
 SOFA_DEPTH_M = 1.2           # a sofa is less deep; a low thing as long and deeper is a bed
@@ -248,6 +251,8 @@ def classify(s: Shape, planar: bool = False,
     if s.bottom >= p.hanging_m:
         if W >= 0.2 and L >= 0.4 and H - s.bottom <= 0.8:
             return "shelf", 0.45      # a deep board hung on a wall
+        if W <= SIGN_THICK_M and SIGN_MIN_M <= L <= SIGN_MAX_M and H - s.bottom <= 0.8:
+            return "sign", 0.45       # a thin board hung at head height
         return "unknown", 0.3         # hung on a wall or from the ceiling: a sign, a lamp
     if 1.4 <= H <= 2.05 and W <= 0.6 and not s.hollow \
             and ((0.25 <= L <= 0.7 and (s.head_ratio < 0.75

@@ -53,9 +53,11 @@ def test_a_thing_seen_only_from_above_is_an_object(p):
     assert ob.classify(top_only, p=p) == ("unknown", 0.3)
 
 
-def test_what_hangs_has_no_guessed_class_and_is_an_overhang(p):
+def test_what_hangs_is_a_sign_a_shelf_or_has_no_guessed_class_and_is_an_overhang(p):
     sign = replace(BASE, length=0.8, width=0.05, height=1.9, bottom=1.5)
-    assert ob.classify(sign, p=p)[0] == "unknown"
+    assert ob.classify(sign, p=p)[0] == "sign"              # a thin board hung up high
+    lamp = replace(sign, length=0.35, width=0.15, height=2.1, bottom=1.8)
+    assert ob.classify(lamp, p=p)[0] == "unknown"           # a lamp from the ceiling
     wall_shelf = replace(sign, width=0.3, height=1.95, bottom=1.6)
     assert ob.classify(wall_shelf, p=p)[0] == "shelf"
     corners = np.array([[2.0, -0.4], [2.8, -0.4], [2.8, 0.4], [2.0, 0.4]])
