@@ -173,6 +173,8 @@ class SessionCore:
         self.memory: dict[tuple[int, int], int] = {}
         self.history_pos: int | None = None
         self.floor_unseen = False
+        self.cane_told = False
+        """The cane's use ("check it with your cane") has been said this session."""
         self.started = False
         """:meth:`start` is over (the first scan taken, or failed, and said)."""
         self.fuse: Callable[[Survey], dict[str, Any]] | None = None
@@ -507,9 +509,11 @@ class SessionCore:
         self.say(self.msg("console.analysing", points), "progress",
                  still_true=lambda: self._scanning)
 
-    def warn(self, hazard: dict[str, Any], priority: Priority, lead: str = "") -> None:
-        """Say one hazard warning (with "Stop" first when ``lead`` says so) and log it."""
-        text = self.phraser.hazard(hazard)
+    def warn(self, hazard: dict[str, Any], priority: Priority, lead: str = "",
+             brief: bool = False) -> None:
+        """Say one hazard warning (with "Stop" first when ``lead`` says so) and log it;
+        ``brief``: the first callout's short form (:meth:`app.phrasing.Phraser.hazard_brief`)."""
+        text = self.phraser.hazard_brief(hazard) if brief else self.phraser.hazard(hazard)
         if lead:
             text = self.msg("console.join").join((lead, text))
         self.say(text, priority)
@@ -518,8 +522,8 @@ class SessionCore:
 
     def _call_out_hazards(self, hazards: list[dict[str, Any]]) -> None:
         hazards = [h for h in hazards if h.get("severity", "warning") in ("urgent", "warning")]
-        for hazard in hazards[:AUTO_HAZARDS]:
-            self.warn(hazard, priority_of(hazard))
+        for hazard in hazards[:AUTO_HAZARDS]:   # short: a key pressed meanwhile waits
+            self.warn(hazard, priority_of(hazard), brief=True)
 
     def _say_alerts(self, alerts: list[Alert]) -> None:
         for a in alerts:
@@ -624,15 +628,7 @@ class SessionCore:
                 self._after(results[-1:])
             remaining, sign = abs(forward), (1.0 if forward >= 0 else -1.0)
             while remaining > 1e-9 and not self.done:
-                if sign > 0 and self.floor_ahead_unseen():
-                    text = self.msg("walking.step_refused")
-                    self.say(text, "warning")
-                    self.emit("refused", position=[round(v, 3) for v in walker.position],
-                              heading=round(walker.heading, 1), reason="floor_unseen",
-                              text=text)
-                    results.append(StepResult("refused", "floor", walker.position,
-                                              walker.heading, self.config.console.step_m))
-                    self._after(results[-1:])
+                if sign > 0 and self.floor_ahead_unseen() and not self._cane_lets_go(results):
                     break
                 d = min(self.config.console.step_m, remaining)
                 r = walker.step(sign * d)
@@ -649,6 +645,64 @@ class SessionCore:
                 self._look_after_step()
                 self._after(results[-1:])
             return results
+
+    def _cane_lets_go(self, results: list[StepResult]) -> bool:
+        """The floor of the next step is not seen: when it lies in the scanner's blind cone
+        the cane checks it (:mod:`app.console.cane`; "I cannot see the floor within 1 and a
+        half metres; check it with your cane" said once), else the step is refused. A step
+        refused, by the cane or for floor unseen beyond the cone, is a ``refused`` event and
+        a ``refused`` result.
+
+        Returns:
+            True when the cane found level floor: the step may go.
+        """
+        from app.console.cane import blind_cone_m, cane_may_check, probe
+
+        walker = self.surveyor.walker
+        assert walker is not None and self.model is not None
+        c = self.config.console
+        where = {"position": [round(v, 3) for v in walker.position],
+                 "heading": round(walker.heading, 1)}
+        cone = blind_cone_m(self.model)
+        if cone is None or not cane_may_check(
+                self.model, c.step_m, c.step_m + c.body_radius_m + FLOOR_CHECK_BEYOND_M,
+                c.body_radius_m, remembered=lambda p: self.remembered_codes(p) != ord("?")):
+            text = self.msg("walking.step_refused")
+            self.say(text, "warning")
+            self.emit("refused", **where, reason="floor_unseen", text=text)
+            results.append(StepResult("refused", "floor", walker.position, walker.heading,
+                                      c.step_m))
+            self._after(results[-1:])
+            return False
+        if not self.cane_told:
+            self.cane_told = True
+            self.say(self.msg("walking.cane_intro", distance=self.phraser.distance(cone)),
+                     "warning")
+        check = probe(walker, c.body_radius_m)
+        if check.clear:
+            text = self.msg("walking.cane_floor")
+            self.say(text, "info")
+            self.emit("cane", **where, found=check.found, distance=check.distance, text=text)
+            self._remember_floor(check.checked)
+            return True
+        text = self.msg("walking.cane_found", what=self.msg(f"walking.cane.{check.found}"))
+        self.say(text, "urgent")
+        self.emit("cane", **where, found=check.found, distance=check.distance,
+                  part=check.part, text=text)
+        self.emit("refused", **where, reason="cane", text=text)
+        results.append(StepResult("refused", check.part or check.found, walker.position,
+                                  walker.heading, check.distance))
+        self._after(results[-1:])
+        return False
+
+    def _remember_floor(self, world: np.ndarray) -> None:
+        """Scene points the cane found level floor: known floor for later steps (a cell
+        earlier scans saw keeps what they saw)."""
+        if len(world) == 0:
+            return
+        cells = np.floor(np.asarray(world, dtype=np.float64) / MEMORY_CELL_M).astype(np.int64)
+        for key in map(tuple, np.unique(cells, axis=0).tolist()):
+            self.memory.setdefault(key, ord("."))
 
     def _look_after_step(self) -> None:
         """After a turn or a step: :attr:`answer_step` (continuous mode), else a new scan."""

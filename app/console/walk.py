@@ -113,22 +113,48 @@ class Walker:
     # -- floor -------------------------------------------------------------------------
 
     def _feature_at(self, position: tuple[float, float]) -> FloorFeature | None:
-        x, y = position
-        found = None
-        for f in self._base.scene.floor:
+        index = int(self.features_at(np.array([position], dtype=np.float64))[0])
+        return None if index < 0 else self._base.scene.floor[index]
+
+    def features_at(self, xy: np.ndarray) -> np.ndarray:
+        """The index in the scene's floor features of the feature under each ``(N, 2)``
+        scene point, -1 on the main floor (a later feature lies on top of an earlier one)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        found = np.full(len(xy), -1, dtype=np.int64)
+        for k, f in enumerate(self._base.scene.floor):
             if f.region is None:
                 continue
             x0, y0, x1, y1 = f.region
-            if min(x0, x1) <= x <= max(x0, x1) and min(y0, y1) <= y <= max(y0, y1):
-                found = f  # a later feature lies on top of an earlier one
+            inside = ((xy[:, 0] >= min(x0, x1)) & (xy[:, 0] <= max(x0, x1))
+                      & (xy[:, 1] >= min(y0, y1)) & (xy[:, 1] <= max(y0, y1)))
+            found[inside] = k
         return found
+
+    def floor_heights(self, xy: np.ndarray) -> np.ndarray:
+        """Height of the floor surface under each ``(N, 2)`` scene point, metres."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        index = self.features_at(xy)
+        out = np.zeros(len(xy))
+        for k in np.unique(index[index >= 0]).tolist():
+            sel = index == k
+            out[sel] = surface_height(self._base.scene.floor[k], xy[sel, 0], xy[sel, 1])
+        return out
 
     def floor_height(self, position: tuple[float, float]) -> float:
         """Height of the floor surface under ``position``, metres (0 on the main floor)."""
-        feature = self._feature_at(position)
-        return float(surface_height(feature, np.array(position[0]), np.array(position[1])))
+        return float(self.floor_heights(np.array([position], dtype=np.float64))[0])
 
     # -- moving ------------------------------------------------------------------------
+
+    def cast(self, origins: np.ndarray, directions: np.ndarray) -> tuple[np.ndarray, list[str]]:
+        """Rays in scene coordinates against the scene: each one's range (inf: no hit) and
+        the label of the part it hit ("" for none)."""
+        rot, trans = pose_matrix(self.pose)
+        ranges, part = self.sim.cast((np.asarray(origins, dtype=np.float64) - trans) @ rot,
+                                     np.asarray(directions, dtype=np.float64) @ rot)
+        labels = [self.sim.parts[i].label if i < len(self.sim.parts) else ""
+                  for i in part.tolist()]
+        return ranges, labels
 
     def obstacle(self, distance: float, forward: bool = True) -> tuple[str, float] | None:
         """The nearest thing the body would hit walking ``distance`` metres, or None.
@@ -146,13 +172,11 @@ class Walker:
         origins = np.array([[px, py, floor + z] + s * side for z in RAY_HEIGHTS_M
                             for s in (-r, 0.0, r)])
         directions = np.repeat(d[None, :], len(origins), axis=0)
-        rot, trans = pose_matrix(self.pose)
-        ranges, part = self.sim.cast((origins - trans) @ rot, directions @ rot)
+        ranges, labels = self.cast(origins, directions)
         best: tuple[str, float] | None = None
-        for rng, idx in zip(ranges.tolist(), part.tolist(), strict=True):
-            if not math.isfinite(rng) or idx >= len(self.sim.parts):
+        for rng, label in zip(ranges.tolist(), labels, strict=True):
+            if not math.isfinite(rng) or not label:
                 continue
-            label = self.sim.parts[idx].label
             if label in IGNORED_LABELS or rng > distance + r:
                 continue
             if best is None or rng < best[1]:

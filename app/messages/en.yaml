@@ -252,6 +252,12 @@ console:
     pole: pole
     bench: bench
     box: box
+    bag: bag
+    bed: bed
+    nightstand: night stand
+    shoes: shoes
+    sign: sign
+    wardrobe: wardrobe
     unknown: something
 
 # Route guidance (app/routes): legs with turns and distances, then the item.
@@ -304,6 +310,20 @@ walking:
   step_refused: "I cannot see the floor ahead; the step is refused"
   bump_at: "Bump: {what}, at {height}"
   blocked: "Blocked: {what}"
+  blocked_by: "Blocked by {what}"
+  blocked_then: "{blocked}; {then}"
+  a_part: {wall: a wall, door: a door, window: a window, stairs: stairs, step: a step,
+           ramp: a ramp, drop_off: a drop-off, cable: a cable, ceiling: the ceiling,
+           floor: the floor, chair: a chair, table: a table, desk: a desk, sofa: a sofa,
+           cupboard: a cupboard, shelf: a shelf, bin: a bin, lamp: a lamp, person: a person,
+           pole: a pole, bench: a bench, box: a box, bag: a bag,
+           bed: a bed, nightstand: a night stand, shoes: shoes, sign: a sign,
+           wardrobe: a wardrobe, unknown: something}
+  cane_intro: "I cannot see the floor within {distance}; check it with your cane"
+  cane_floor: "Cane: floor"
+  cane_found: "Stop. Your cane finds {what}"
+  cane: {step_down: a step down, stairs_down: stairs down, drop: a drop, step_up: a step up,
+         stairs_up: stairs up, obstacle: an obstacle}
 
 # Browsing as NVDA and Orca do (app/console): wrapping, history line by line, list types.
 browsing:

@@ -238,6 +238,12 @@ console:
     pole: poste
     bench: banco
     box: caja
+    bag: bolsa
+    bed: cama
+    nightstand: mesita de noche
+    shoes: zapatos
+    sign: letrero
+    wardrobe: ropero
     unknown: algo
 
 # Guía de ruta (app/routes): tramos con giros y distancias, y luego el elemento.
@@ -344,6 +350,22 @@ walking:
   step_refused: "No veo el suelo delante; no se da el paso"
   bump_at: "Choque: {what}, a {height}"
   blocked: "Bloqueado: {what}"
+  blocked_by: "Bloqueado por {what}"
+  blocked_then: "{blocked}; {then}"
+  a_part: {wall: una pared, door: una puerta, window: una ventana, stairs: una escalera,
+           step: un escalón, ramp: una rampa, drop_off: un desnivel, cable: un cable,
+           ceiling: el techo, floor: el suelo, chair: una silla, table: una mesa,
+           desk: un escritorio, sofa: un sofá, cupboard: un armario, shelf: una estantería,
+           bin: una papelera, lamp: una lámpara, person: una persona, pole: un poste,
+           bench: un banco, box: una caja, bag: una bolsa,
+           bed: una cama, nightstand: una mesita de noche, shoes: unos zapatos,
+           sign: un letrero, wardrobe: un ropero, unknown: algo}
+  cane_intro: "No veo el suelo a menos de {distance}; compruébelo con el bastón"
+  cane_floor: "Bastón: suelo"
+  cane_found: "Alto. El bastón encuentra {what}"
+  cane: {step_down: un escalón hacia abajo, stairs_down: una escalera hacia abajo,
+         drop: un desnivel, step_up: un escalón hacia arriba,
+         stairs_up: una escalera hacia arriba, obstacle: un obstáculo}
 
 # Navegar como NVDA y Orca (app/console).
 browsing:

@@ -238,6 +238,12 @@ console:
     pole: stolpe
     bench: benk
     box: eske
+    bag: veske
+    bed: seng
+    nightstand: nattbord
+    shoes: sko
+    sign: skilt
+    wardrobe: klesskap
     unknown: noe
 
 # Veivisning (app/routes): etapper med svinger og avstander, så elementet.
@@ -339,6 +345,20 @@ walking:
   step_refused: "Jeg ser ikke gulvet foran; steget blir ikke tatt"
   bump_at: "Kollisjon: {what}, i {height} høyde"
   blocked: "Sperret: {what}"
+  blocked_by: "Sperret av {what}"
+  blocked_then: "{blocked}; {then}"
+  a_part: {wall: en vegg, door: en dør, window: et vindu, stairs: en trapp, step: et trinn,
+           ramp: en rampe, drop_off: en fallkant, cable: en kabel, ceiling: taket,
+           floor: gulvet, chair: en stol, table: et bord, desk: et skrivebord, sofa: en sofa,
+           cupboard: et skap, shelf: en hylle, bin: en søppelbøtte, lamp: en lampe,
+           person: en person, pole: en stolpe, bench: en benk, box: en eske, bag: en veske,
+           bed: en seng, nightstand: et nattbord, shoes: sko, sign: et skilt,
+           wardrobe: et klesskap, unknown: noe}
+  cane_intro: "Jeg ser ikke gulvet nærmere enn {distance}; kjenn etter med stokken"
+  cane_floor: "Stokken: gulv"
+  cane_found: "Stopp. Stokken finner {what}"
+  cane: {step_down: et trinn ned, stairs_down: en trapp ned, drop: en fallkant,
+         step_up: et trinn opp, stairs_up: en trapp opp, obstacle: en hindring}
 
 # Bla som i NVDA og Orca (app/console).
 browsing:

@@ -39,6 +39,9 @@ LOW_OBSTACLE_CLASSES = ("cable", *OBJECT_CLASSES)
 box"); any other is a "Low obstacle"."""
 FINE_CM = 30
 """Lengths under this many centimetres are said to the centimetre; longer ones to 10."""
+BRIEF_WHOLE_M = 2.0
+"""In a hazard's first callout (:meth:`Phraser.hazard_brief`), a distance beyond this is said
+in whole metres, rounded down."""
 
 Direction = Literal["clock", "sides", "degrees"]
 Units = Literal["metres", "steps"]
@@ -239,7 +242,16 @@ class Phraser:
 
     # -- items -------------------------------------------------------------------------
 
-    def _where(self, item: Mapping[str, Any]) -> list[str]:
+    def brief_distance(self, metres: float) -> str:
+        """A distance for a first callout: as :meth:`distance`, but beyond
+        :data:`BRIEF_WHOLE_M` in whole metres rounded down (never said farther than it is):
+        "2 metres" for 2.6 metres; in steps as :meth:`distance`."""
+        metres = max(0.0, float(metres))
+        if self.units == "steps" or metres <= BRIEF_WHOLE_M:
+            return self.distance(metres)
+        return self.message("metres", math.floor(metres + 1e-9))
+
+    def _where(self, item: Mapping[str, Any], brief: bool = False) -> list[str]:
         distance = item.get("distance")
         bearing = item.get("bearing_deg")
         point = item.get("position") or item.get("center")
@@ -250,7 +262,7 @@ class Phraser:
                 bearing = _bearing_of(point)
         parts = []
         if distance is not None:
-            parts.append(self.distance(distance))
+            parts.append(self.brief_distance(distance) if brief else self.distance(distance))
         if bearing is not None:
             parts.append(self.direction(bearing))
         return parts
@@ -282,6 +294,13 @@ class Phraser:
         if kind.startswith("ramp") and isinstance(gradient, int | float) and gradient > 0:
             parts.append(self.message("gradient", n=int(round(gradient))))
         return self._finish(parts, index, total)
+
+    def hazard_brief(self, item: Mapping[str, Any]) -> str:
+        """A hazard's first callout, short so that a key pressed meanwhile is soon answered:
+        the hazard word, the distance (:meth:`brief_distance`) and the direction, nothing
+        more ("Stairs up, 2 metres, 12 o'clock"); the stair count and the slope are in
+        :meth:`hazard` and :meth:`details` (the Enter key)."""
+        return self._join([self.hazard_word(item), *self._where(item, brief=True)])
 
     def hazard_word(self, item: Mapping[str, Any]) -> str:
         """The word a hazard starts with: its type ("Step down"), or for a low obstacle what

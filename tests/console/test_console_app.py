@@ -23,8 +23,10 @@ def test_a_scan_says_urgent_hazards_first_then_the_summary(harness, make_model, 
     summary = "Scan done: 2 hazards, 4 walls, 2 doors, 1 window, 6 objects"
     h.wait_said(summary)
     said = h.said()
-    assert ordered(said, ["Stairs down, 2 metres, 12 o'clock, 4 steps",
+    # the first callout is brief (the word, distance, direction); the stair count on h
+    assert ordered(said, ["Stairs down, 2 metres, 12 o'clock",
                           "Step up, 1 and a half metres, 2 o'clock", summary])
+    assert not any("4 steps" in line for line in said)
     # The printed lines are the same messages, in the same order, one a line.
     assert ordered(h.printed, ["Scene model: hand-made room", "Scanning",
                                "Scan taken, 1000 points, analysing",
