@@ -4,7 +4,7 @@ The route is planned on the scan's floor map with what earlier scans saw filled 
 cells the scan does not show now (the blind cone under the scanner) and with every place the
 user bumped into marked as an obstacle. After each step the remaining route is checked on the
 new scan's map: when the user bumped, or an obstacle now lies on it, guidance says so and
-plans again from here ("Blocked: chair. Turn to 9 o'clock, walk 1 metre ..."); otherwise the
+plans again from here ("Blocked by a chair; turn to 9 o'clock, walk 1 metre ..."); otherwise the
 same route is kept (no zig-zag from re-planning on every noisy scan).
 """
 
@@ -20,7 +20,7 @@ import numpy as np
 from app.analysis.geometry2d import points_in_polygon
 from app.console import browse
 from app.console.actions import action
-from app.console.approach import box_corners
+from app.console.approach import box_corners, nearest_obstacle
 from app.console.core import SessionCore
 from app.console.walk import StepResult
 
@@ -36,6 +36,9 @@ STILL_M = 0.05
 BLOCK_LOOK_M = 2.0
 """After a step, the rest of the route is checked for obstacles this far along it: what
 stands farther is seen again, nearer and surer, as the user walks on."""
+BODY_HAZARDS = ("overhang", "stairs_up")
+"""Hazards the walking body meets like a thing: an overhang at its height, a flight of stairs
+up (the simulated walk does not climb: its rays meet the risers)."""
 SAME_WAY_DEG = 15.0
 """A route planned again round an obstacle seen near the way, whose first leg turns less than
 this from the way being walked, is said as the next instruction, without "Blocked"."""
@@ -68,6 +71,8 @@ class Guide:
     s: SessionCore
     current: Guidance | None = None
     bumps: list[tuple[float, float]] = field(default_factory=list)
+    turn_checked: tuple[float, float] | None = None
+    """The spot where a turn's scan was last checked for obstacles on the route."""
 
     # -- frames ------------------------------------------------------------------------
 
@@ -199,7 +204,7 @@ class Guide:
         moved = any(r.kind == "moved" for r in results)
         g.bumps = 0 if moved else g.bumps + len(bumped)
         if g.bumps >= GIVE_UP_BUMPS:
-            text = s.phraser.join([self._why(bumped[0].what), s.msg("route.no_route")])
+            text = self._lead([self._why(bumped[0].what)], [s.msg("route.no_route")])
             self.close()
             s.say(text, "warning")
             s.emit("guidance", text=text, arrived=False, replanned=False)
@@ -209,11 +214,20 @@ class Guide:
         if not ins.arrived:
             walker = s.surveyor.walker
             # a route planned where the user still stands is kept through a turn: the scan
-            # after a turn on the spot shows the same place from another heading, no news
+            # after a turn on the spot shows the same place from another heading, no news;
+            # but the first turn on a spot may face what the route's scan could not see
+            # (behind the user): that scan is checked, once a spot (no zig-zag)
             planned_here = (walker is not None and math.dist(g.origin, walker.position)
                             < STILL_M)
+            first_turn_here = (planned_here and walker is not None and (
+                self.turn_checked is None
+                or math.dist(self.turn_checked, walker.position) >= STILL_M))
+            if first_turn_here and walker is not None:
+                self.turn_checked = walker.position
             blocked = (bumped[0].what if bumped else
-                       None if planned_here else self._blocked(g, ins))
+                       None if planned_here and not first_turn_here else self._blocked(g, ins))
+            if blocked is None and not bumped:
+                blocked = self._in_the_way(ins)
             if (blocked is not None or ins.off_route) and self._replan(
                     blocked, None if bumped else ins.turn_deg):
                 return
@@ -239,6 +253,27 @@ class Guide:
             return None
         return self._name_at(hit)
 
+    def _in_the_way(self, ins: Any) -> str | None:
+        """What stands in the walking corridor within the next step the instruction asks
+        for (straight on: a turn it asks for first faces elsewhere), or None. The planner
+        looks past the user's own spot (what is that near was passed already); after a turn
+        the thing faced there is in the way (a person behind the user when the route was
+        planned)."""
+        from app.routes.guidance import TURN_MIN_DEG
+
+        s = self.s
+        if s.model is None or ins.arrived or abs(ins.turn_deg) >= TURN_MIN_DEG:
+            return None
+        c = s.config.console
+        found = nearest_obstacle(s.model, c.body_radius_m,
+                                 c.body_radius_m + min(c.step_m, ins.distance_m))
+        if found is None:
+            return None
+        item = found[0]
+        if item.get("kind") == "object":
+            return str(item.get("class") or "unknown")
+        return "wall" if item.get("kind") == "wall" else "unknown"
+
     def _name_at(self, point: tuple[float, float]) -> str:
         """The word for what stands at a user-frame point: the nearest object or wall."""
         s = self.s
@@ -253,11 +288,24 @@ class Guide:
         return str(best.get("class", "wall")) if best.get("kind") == "object" else "wall"
 
     def _why(self, what: str) -> str:
-        """ "Blocked: chair", or for a refused step "I cannot see the floor ahead"."""
+        """ "Blocked by a chair", or for a refused step "I cannot see the floor ahead"."""
         s = self.s
         if what == "floor":
             return s.msg("walking.floor_unseen")
-        return s.msg("walking.blocked", what=s.part_word(what))
+        try:
+            thing = s.msg(f"walking.a_part.{what}")
+        except KeyError:
+            thing = s.msg("walking.a_part.unknown")
+        return s.msg("walking.blocked_by", what=thing)
+
+    def _lead(self, why: list[str], rest: list[str]) -> str:
+        """ "Blocked by a chair; turn to 9 o'clock, walk 1 metre ...": why (none, or one
+        reason), then the way."""
+        s = self.s
+        then = s.phraser.join(rest)
+        if not why or not then:
+            return s.phraser.join([*why, then])
+        return s.msg("walking.blocked_then", blocked=why[0], then=then[:1].lower() + then[1:])
 
     def _replan(self, what: str | None, way_deg: float | None = None) -> bool:
         """Plan again from here to the same item; say why and the new way.
@@ -282,7 +330,7 @@ class Guide:
         route = planner.plan(target, g.item, arrive) if planner is not None else None
         lead = [self._why(what)] if what else []
         if route is None:
-            text = s.phraser.join([*lead, *describe_route(None, s.phraser)])
+            text = self._lead(lead, describe_route(None, s.phraser))
             self.close()
             s.say(text, "warning")
             s.emit("guidance", text=text, arrived=False, replanned=False)
@@ -298,7 +346,7 @@ class Guide:
         self.current.replans, self.current.haptics = replans, haptics
         self.current.bumps = g.bumps
         self.current.last = first
-        text = s.phraser.join([*lead, *lines])
+        text = self._lead(lead, lines)
         s.say(text, "warning" if lead else "info")
         s.emit("guidance", text=text, arrived=False, replanned=True,
                length_m=round(route.length_m, 2))
@@ -345,12 +393,12 @@ def head_of(points: list[tuple[float, float]], length_m: float) -> list[tuple[fl
 
 
 def footprints(model: dict[str, Any]) -> list[np.ndarray]:
-    """User-frame polygons the body cannot walk through: every object's footprint and every
-    overhang's region."""
+    """User-frame polygons the body cannot walk through: every object's footprint and the
+    region of every hazard in :data:`BODY_HAZARDS`."""
     out = [p for p in (box_corners(o) for o in model.get("objects") or ()) if p is not None]
     for h in model.get("hazards") or ():
         region = np.asarray(h.get("region") or [], dtype=np.float64).reshape(-1, 2)
-        if h.get("type") == "overhang" and len(region) >= 3:
+        if h.get("type") in BODY_HAZARDS and len(region) >= 3:
             out.append(region)
     return out
 

@@ -266,7 +266,7 @@ class Planner:
         cost[self._obstacle_dist < need + INFLATE_M] *= INFLATE_COST
         # only the user's own spot may be too close (so they can step out of a tight spot):
         # farther, even inside the start area, a too-close cell is impassable
-        own_spot = self._from_start <= min(cfg.start_radius_m, 2.0 * clearance_m)
+        own_spot = self._from_start <= self.own_radius(clearance_m)
         cost[too_close & own_spot] *= START_BLOCKED_COST
         cost[too_close & ~own_spot] = np.inf
         cost[self._obstacle] = np.inf
@@ -276,6 +276,12 @@ class Planner:
         layers = _Layers(rank, cost, points, need)
         self._layers[clearance_m] = layers
         return layers
+
+    def own_radius(self, clearance_m: float) -> float:
+        """The user's own spot around the start: cells this near may be nearer an obstacle
+        than the clearance (the user stands there and steps out of it); farther, even in the
+        start area, the clearance holds: twice the clearance, at most ``start_radius_m``."""
+        return min(self.cfg.start_radius_m, 2.0 * clearance_m)
 
     def blocked(self, points: Sequence[Sequence[float]],
                 margin_m: float | None = None) -> tuple[float, float] | None:
@@ -289,7 +295,7 @@ class Planner:
         margin = self.cfg.clearance_m * NARROW_FACTOR if margin_m is None else margin_m
         res = self.map.resolution
         # the user's own spot is where they stand: what is that near was passed already
-        own = min(self.cfg.start_radius_m, 2.0 * self.cfg.clearance_m)
+        own = self.own_radius(self.cfg.clearance_m)
         for a, b in itertools.pairwise(points):
             pts = _segment_points(a, b, res / 2.0)
             row, col = self.map.cell_of(pts)
@@ -399,11 +405,12 @@ class Planner:
             return RANK_HAZARD + 1, False
         ranks = layers.rank[row, col]
         finite = np.isfinite(layers.cost[row, col])
-        start_area = self._from_start[row, col] <= self.cfg.start_radius_m
-        if not (finite | start_area).all():
+        # only the user's own spot may be too close, and no leg crosses an obstacle cell
+        own = self.own_radius(layers.need_m - self.map.resolution / 2.0)
+        own_spot = (self._from_start[row, col] <= own) & ~self._obstacle[row, col]
+        if not (finite | own_spot).all():
             return int(ranks.max()), False
-        clear = _segment_clear(layers.near, a, b, layers.need_m, self.start,
-                               self.cfg.start_radius_m)
+        clear = _segment_clear(layers.near, a, b, layers.need_m, self.start, own)
         return int(ranks.max()), clear
 
     def _legs(self, layers: _Layers, path: list[int]) -> tuple[Leg, ...]:
@@ -452,8 +459,9 @@ def _segment_points(a: Sequence[float], b: Sequence[float], spacing: float) -> n
 
 def _segment_clear(obstacles: np.ndarray, a: tuple[float, float], b: tuple[float, float],
                    need: float, start: tuple[float, float], start_radius: float) -> bool:
-    """Whether every point of segment a-b outside the start area is at least ``need`` from
-    every obstacle centre (exact point-segment distances, numpy)."""
+    """Whether every point of segment a-b farther than ``start_radius`` from ``start`` (the
+    user's own spot) is at least ``need`` from every obstacle centre (exact point-segment
+    distances, numpy)."""
     if len(obstacles) == 0:
         return True
     lo = np.minimum(a, b) - need
@@ -471,7 +479,7 @@ def _segment_clear(obstacles: np.ndarray, a: tuple[float, float], b: tuple[float
     bad = dist < need - 1e-9
     if not bad.any():
         return True
-    # Closeness inside the start area is allowed: the user already stands there.
+    # Closeness inside the user's own spot is allowed: the user already stands there.
     in_start = np.hypot(nearest[bad, 0] - start[0], nearest[bad, 1] - start[1]) <= start_radius
     return bool(in_start.all())
 

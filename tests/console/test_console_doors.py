@@ -55,6 +55,8 @@ class Trip:
     end: tuple[float, float] = (0.0, 0.0)
     end_m: float | None = None
     """At the end, metres from the true door's centre (None: not a true door)."""
+    cane: int = 0
+    """Cane checks of the floor in the scanner's blind cone."""
 
 
 def _config():
@@ -160,7 +162,8 @@ def _trip(scene: Path, config, door: str) -> Trip:
     walked = any(t == "walk" and f.get("distance") for t, f in events)
     trip = Trip(scene.stem, door, planned, arrived,
                 sum(1 for t, _ in events if t == "collision"), refused, moves, replans,
-                stuck=refused > 0 and not walked, end=s.surveyor.walker.position)
+                stuck=refused > 0 and not walked, end=s.surveyor.walker.position,
+                cane=sum(1 for t, _ in events if t == "cane"))
     s.close("done", wait_s=0)
     return trip
 
@@ -195,6 +198,7 @@ def summary(trips: list[Trip]) -> str:
         f"{ends[len(ends) // 2] if ends else 0} m (median), {ends[-1] if ends else 0} m (most)",
         f"all walks: collisions {sum(t.collisions for t in trips)}, "
         f"refused steps {sum(t.refused for t in trips)}, "
+        f"cane checks {sum(t.cane for t in trips)}, "
         f"moves {sum(t.moves for t in trips)} "
         f"(mean {sum(t.moves for t in trips) / max(n, 1):.1f}), "
         f"replans {sum(t.replans for t in trips)}",
@@ -213,7 +217,8 @@ if __name__ == "__main__":
             all_trips.append(t)
             print(f"{t.scene:20} {t.door:8} true={t.true_door} reachable={t.reachable} "
                   f"planned={t.planned} arrived={t.arrived} collisions={t.collisions} "
-                  f"refused={t.refused} stuck={t.stuck} moves={t.moves} replans={t.replans} "
+                  f"refused={t.refused} cane={t.cane} stuck={t.stuck} moves={t.moves} "
+                  f"replans={t.replans} "
                   f"end_m={t.end_m}",
                   flush=True)
     print(summary(all_trips))

@@ -61,8 +61,9 @@ def test_guidance_needs_an_item_and_can_be_stopped():
 
 
 def test_guidance_gives_up_when_every_way_out_is_unseen_floor(make_model):
-    # the scanner's blind cone under a high scanner: the floor within 1.4 metres all round is
-    # unseen, so every step forward is refused; turning on the spot is no way forward either
+    # the floor within 1.4 metres all round is unseen, and the model's scanner stands 0.75
+    # metres up: its blind cone ends at 0.75 metres, so that floor is the scanner's to see,
+    # not the cane's; every step forward is refused; turning on the spot is no way forward
     from app.console.surveyors import ModelSurveyor
     from app.console.walk import Walker
     from app.sim.simulator import Simulator
@@ -98,14 +99,18 @@ def test_guidance_gives_up_when_every_way_out_is_unseen_floor(make_model):
     assert s.guide.current is None, printed[-6:]
     assert sum(1 for t, _ in events if t == "refused") == 3
     assert not any(t == "walk" and f.get("distance") for t, f in events)
-    assert "No route found" in [f for t, f in events if t == "guidance"][-1]["text"]
+    assert not any(t == "cane" for t, _ in events)
+    assert [f for t, f in events if t == "guidance"][-1]["text"] == (
+        "I cannot see the floor ahead; no route found")
     s.close("test done")
 
 
-def test_a_turn_on_the_spot_keeps_the_route_and_a_step_checks_it_again(make_model):
-    # the scan after a turn shows an obstacle across the way: no news while the user still
-    # stands where the route was planned; after a step it is news, and the way is planned
-    # again round it
+def test_the_first_turn_on_a_spot_checks_the_route_and_later_turns_there_keep_it(
+        make_model):
+    # the scan after the first turn shows an obstacle across the way the route's scan did
+    # not show (what was behind the user): the way is planned again round it; a turn on the
+    # same spot after that keeps the route (the same place from another heading: no
+    # zig-zag on the spot)
     from app.console.surveyors import ModelSurveyor
     from app.console.walk import Walker
     from app.sim.simulator import Simulator
@@ -133,10 +138,13 @@ def test_a_turn_on_the_spot_keeps_the_route_and_a_step_checks_it_again(make_mode
         s.handle_key("d")
     s.handle_key("g")
     assert s.guide.current is not None
-    s.walk(turn=-15)                  # the scan now shows the obstacle
+    s.walk(turn=-15)                  # the scan now shows the obstacle: news
     guided = [f for t, f in events if t == "guidance"]
-    assert not any(f.get("replanned") for f in guided), guided
-    s.walk(forward=0.5)               # a step: the obstacle on the way is news
-    guided = [f for t, f in events if t == "guidance"]
-    assert guided[-1].get("replanned") and guided[-1]["text"].startswith("Blocked"), guided
+    assert guided[-1].get("replanned"), guided
+    assert guided[-1]["text"].startswith("Blocked by "), guided
+    assert "; turn to " in guided[-1]["text"] or "; walk " in guided[-1]["text"], guided
+    for turn in (15, -15):            # the same spot from other headings: the route kept
+        s.walk(turn=turn)
+    again = [f for t, f in events if t == "guidance"][len(guided):]
+    assert len(again) == 2 and not any(f.get("replanned") for f in again), again
     s.close("test done")
