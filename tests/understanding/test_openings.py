@@ -132,3 +132,22 @@ def test_the_beams_crossings_from_known_distances_are_those_from_the_returns():
     d, s = pts[:, :2] @ w.normal + w.offset, pts[:, :2] @ w.direction
     assert np.allclose(openings.beam_crossings(w, pts, 0.75, 0.1, d, s, pts[:, 2]),
                        openings.beam_crossings(w, pts, 0.75))
+
+
+def test_a_tall_window_whose_wall_below_is_hidden_is_no_door(config):
+    # development scene 74: a window 2.5 m behind the scanner, its pane reaching 2 m and the
+    # wall under its sill hidden by furniture: its sill's frame across the gap tells it from
+    # a door (it was called an open door 1.4 m wide)
+    from app.sim.generate import generated_scene
+    from app.sim.simulator import Simulator
+    from app.sim.truth import ground_truth
+    from app.understanding import understand
+
+    sim = Simulator(generated_scene(74), config.scanner)
+    model = understand(sim.scan(seed=0).points, config.analysis,
+                       source={"kind": "scene", "name": "generated 74"}).model
+    window = next(w for w in ground_truth(sim, config.analysis)["windows"]
+                  if w["id"] == "window-1")
+    assert window["sill_height"] < 0.7 and window["seen"]
+    assert all(np.hypot(*(np.subtract(d["center"], window["center"]))) > 1.0
+               for d in model["doors"])
