@@ -33,6 +33,9 @@ THROUGH_FROM_M = 0.25        # seen through an open door: this far beyond the wa
 THROUGH_BELOW_M = 1.8        # ... and below this height (its lintel, its leaf's top are not)
 FURNITURE_M = (3.0, 1.2)     # a tall thing longer or deeper than this is no one piece
 BED_PART_M = 1.2             # a low top this long on solid sides is (part of) a bed
+DESK_MIN_M = 0.9             # a desk against a wall is this long at least ...
+DESK_DEEP_M = 0.85           # ... and this deep at most (a table stands free, chairs round it)
+WALL_SIDE_M = 0.25           # a long side this near a wall, along it, is against it
 SIGN_THICK_M = 0.1           # a sign is a board this thin at most ...
 SIGN_MIN_M = 0.3             # ... from this long ...
 SIGN_MAX_M = 1.5             # ... to this long, hung up high
@@ -50,7 +53,7 @@ class Shape:
     its length); ``legs``: a top found joined to its legs; ``mid_cover`` how much of its
     length the returns between foot and top cover; ``table_top``: a table's or a desk's top
     found, with the chairs against it split off; ``beside``: the class of what it was split
-    off (a bed: it stands beside its head)."""
+    off (a bed: it stands beside its head); ``at_wall``: its long side is against a wall."""
 
     length: float
     width: float
@@ -72,6 +75,7 @@ class Shape:
     mid_cover: float = 0.0
     table_top: bool = False
     beside: str = ""
+    at_wall: bool = False
 
 
 def _pct(x: np.ndarray, qs: list[float], is_sorted: bool = False) -> np.ndarray:
@@ -238,10 +242,11 @@ def classify(s: Shape, planar: bool = False,
     """
     p = p if p is not None else _default_params()
     L, W, H = s.length, s.width, s.height
-    if s.legs:
-        return "table", 0.6           # a top on its legs, seen in pieces
+    desk_at_wall = s.at_wall and 0.6 <= H < 0.85 and DESK_MIN_M <= L and W <= DESK_DEEP_M
+    if s.legs:                        # a top on its legs (or panels), seen in pieces
+        return ("desk", 0.55) if desk_at_wall else ("table", 0.6)
     if s.table_top:                   # a top with chairs against it
-        return ("desk", 0.55) if _desk_like(s) else ("table", 0.6)
+        return ("desk", 0.55) if _desk_like(s) or desk_at_wall else ("table", 0.6)
     if s.beside == "bed" and 0.3 <= H <= p.tall_part_m and L <= BESIDE_MAX_M:
         return "nightstand", 0.5      # a small thing beside a bed's head
     if H >= 1.9 and (L <= 0.3 or (s.round and L <= 0.55)):
@@ -292,12 +297,28 @@ def classify(s: Shape, planar: bool = False,
     if H < 0.6 and L <= 0.8 and s.mid_cover >= 0.85:
         return "box", 0.55            # solid sides all along: a box, no table on legs
     if 0.35 <= H < 0.85 and L >= 0.5:
-        if H >= 0.6 and _desk_like(s):
-            return "desk", 0.55
+        if H >= 0.6 and (_desk_like(s) or desk_at_wall):
+            return "desk", 0.55       # panels, or its long side against a wall
         return "table", 0.65
     if H <= 0.75 and L <= 1.0:
         return "box", 0.55
     return "unknown", 0.3
+
+
+def _against_a_wall(s: Shape, a: Analysis) -> bool:
+    """Whether the footprint's long side lies along a wall (within 10 degrees) and within
+    ``WALL_SIDE_M`` of its face, where the wall is."""
+    yaw = np.radians(s.yaw)
+    axis = np.array([np.cos(yaw), np.sin(yaw)])
+    c = np.asarray(s.centre)
+    for w in a.walls:
+        if abs(float(axis @ w.direction)) < np.cos(np.radians(10.0)):
+            continue
+        side = abs(float(c @ w.normal + w.offset)) - s.width / 2
+        along = float(c @ w.direction)
+        if abs(side) <= WALL_SIDE_M and w.s0 <= along <= w.s1:
+            return True
+    return False
 
 
 def _desk_like(s: Shape) -> bool:
@@ -356,6 +377,8 @@ def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
                     part_shape = replace(part_shape, table_top=True)
                 if beside and part is not parts[0]:
                     part_shape = replace(part_shape, beside=beside)
+                if 0.6 <= part_shape.height < 0.85 and _against_a_wall(part_shape, a):
+                    part_shape = replace(part_shape, at_wall=True)
                 item, hz = _object_item(part, part_shape, p, planar)
                 if item is not None:
                     found.append((item, hz))

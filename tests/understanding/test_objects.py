@@ -252,6 +252,10 @@ def test_a_desk_has_panels_all_along_a_table_legs(p):
                    mid_cover=1.0)
     assert ob.classify(desk, p=p)[0] == "desk"
     assert ob.classify(replace(desk, mid_cover=0.5), p=p)[0] == "table"
+    # a top on legs or panels, its long side against a wall: a desk; standing free: a table
+    assert ob.classify(replace(desk, mid_cover=0.5, at_wall=True), p=p)[0] == "desk"
+    assert ob.classify(replace(desk, mid_cover=0.5, legs=True), p=p)[0] == "table"
+    assert ob.classify(replace(desk, mid_cover=0.5, legs=True, at_wall=True), p=p)[0] == "desk"
     # a top found with its chairs split off is a table or a desk, never a sofa
     top = replace(desk, height=0.8, width=1.13, mid_cover=0.6, table_top=True)
     assert ob.classify(top, p=p)[0] == "table"
@@ -398,3 +402,19 @@ def test_a_leg_seen_apart_under_a_table_is_the_table_a_box_beside_it_is_not(p):
     assert kept == [table, box]
     # no table: a post is a post
     assert len(ob._without_legs(found[1:], p)) == 2
+
+
+def test_a_top_along_a_wall_and_near_it_is_against_it():
+    from types import SimpleNamespace
+
+    from app.analysis.walls import WallSegment
+
+    # a wall along y at x = 3 (its normal toward the user at the origin)
+    wall = WallSegment(plane=0, normal=np.array([-1.0, 0.0]), offset=3.0,
+                       direction=np.array([0.0, 1.0]), s0=-2.0, s1=2.0, top=2.5)
+    a = SimpleNamespace(walls=[wall])
+    desk = replace(BASE, length=1.2, width=0.6, height=0.74, centre=(2.65, 0.0), yaw=90.0)
+    assert ob._against_a_wall(desk, a)
+    assert not ob._against_a_wall(replace(desk, centre=(2.0, 0.0)), a)      # a metre off
+    assert not ob._against_a_wall(replace(desk, yaw=0.0), a)               # end on to it
+    assert not ob._against_a_wall(replace(desk, centre=(2.65, 3.0)), a)    # past its end
