@@ -45,27 +45,27 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
     assert pts is not None                      # the pipeline sets it before detectors
     zbuf = zbuffer(a)
     p = _params(a, cfg)
-    # every wall's signed distances and positions along it from one product over the cloud
-    lines = np.array([[*w.normal, *w.direction] for w in a.walls]).reshape(-1, 2)
-    ds = lines @ np.ascontiguousarray(pts[:, :2].T) if len(lines) else np.zeros((0, len(pts)))
-    z_all = np.ascontiguousarray(pts[:, 2])
+    xy, z_all = np.ascontiguousarray(pts[:, :2]), np.ascontiguousarray(pts[:, 2])
     # off the wall's face, only what stands between 0.1 and 2.5 metres high tells anything
     # (a leaf, furniture before it, the room beyond): not the floor or the ceiling
     standing = (z_all > 0.1) & (z_all < 2.5)
-    # the whole cloud's arrays are written into the same buffers wall after wall
-    d_all, abs_all = np.empty(len(pts)), np.empty(len(pts))
+    # the whole cloud's arrays (each return's signed distance from the wall's line, position
+    # along it) are written into the same buffers wall after wall
+    d_all, s_all, abs_all = np.empty(len(pts)), np.empty(len(pts)), np.empty(len(pts))
     within, taken = np.empty(len(pts), dtype=bool), np.empty(len(pts), dtype=bool)
     for k, w in enumerate(a.walls):
-        np.add(ds[2 * k], w.offset, out=d_all)
+        np.dot(xy, w.normal, out=d_all)
+        d_all += w.offset
+        np.dot(xy, w.direction, out=s_all)
         np.abs(d_all, out=abs_all)
         np.less(abs_all, 2.5, out=within)    # the returns a wall's openings are told from
-        s_min = float(np.min(ds[2 * k + 1], where=within, initial=np.inf))
-        s_max = float(np.max(ds[2 * k + 1], where=within, initial=-np.inf))
+        s_min = float(np.min(s_all, where=within, initial=np.inf))
+        s_max = float(np.max(s_all, where=within, initial=-np.inf))
         # taken out once: all the tests below but the beams' crossings look at these only
         np.logical_and(within, standing, out=taken)
         np.logical_or(taken, np.less(abs_all, 0.2, out=within), out=taken)
         near = np.flatnonzero(taken)
-        s_near, d_near, z_near = ds[2 * k + 1][near], d_all[near], z_all[near]
+        s_near, d_near, z_near = s_all[near], d_all[near], z_all[near]
         abs_d = np.abs(d_near)
         # measure from the face itself: the fitted line may lean toward a recessed door's
         # leaf, and a real wall bends by a few centimetres
@@ -114,7 +114,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
         lintel_near = _spread(_spread(_spread(lintel)))
         wall_id = f"wall-{k + 1}"
-        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, ds[2 * k + 1], z_all)
+        crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, s_all, z_all)
         candidates: list[tuple[float, float, float, dict]] = []
         starts, ends = _runs(door_col)
         wide = (ends - starts + 1) * BIN_M >= p.door_width_min_m - BIN_M   # trims only narrow
@@ -370,7 +370,9 @@ def _face_fit(s: np.ndarray, d: np.ndarray, z: np.ndarray, p: OpeningParams, s_m
         return level
     centres = s_min + (np.arange(nb) + 0.5) * p.face_bin_m
     face = np.interp(centres, centres[good], mean[good])
-    face = np.convolve(np.pad(face, 1, mode="edge"), np.ones(3) / 3, mode="valid")
+    third = 1.0 / 3.0                           # smoothed over each stretch and its two
+    f = np.r_[face[0], face, face[-1]]          # neighbours (the ends repeated)
+    face = f[:-2] * third + f[1:-1] * third + f[2:] * third
     return lambda at: np.clip(np.interp(at, centres, face), -0.12, 0.12)
 
 
