@@ -119,6 +119,7 @@ STRUCTURE_DEG = 5.0       # a floor within this of the ceiling's normal or squar
 ABSORB_SHARE = 0.7        # a plane with this share of its points on a found surface is part of it
 SURFACE_CONTRAST = 2.0    # a found surface: this many times denser than the returns beside it
 MIN_SPREAD_M = 0.3        # an inlier set narrower than this across keeps its hypothesis' normal
+SPREAD_SAMPLE = 2000      # ... measured on this many of its points
 
 
 def _support(points: np.ndarray, plane: Plane, radius: float) -> int:
@@ -130,9 +131,9 @@ def _supports(points: np.ndarray, plane: Plane, radii: tuple[float, ...]) -> lis
     """How many of ``plane``'s points lie within each of ``radii`` of the foot on it (counted
     on at most SUPPORT_SAMPLE of them, evenly spaced, and scaled)."""
     pick = _spaced(len(plane.inliers), SUPPORT_SAMPLE)
-    rel = points[plane.inliers[pick]] + plane.offset * plane.normal
-    rel -= np.outer(rel @ plane.normal, plane.normal)
-    d2 = np.einsum("ij,ij->i", rel, rel)
+    pts = points[plane.inliers[pick]]
+    # squared distance from the foot along the plane: |p|^2 - (p . n)^2 (n a unit vector)
+    d2 = np.einsum("ij,ij->i", pts, pts) - (pts @ plane.normal) ** 2
     scale = len(plane.inliers) / max(len(pick), 1)
     return [int(round(np.count_nonzero(d2 < r * r) * scale)) for r in radii]
 
@@ -147,9 +148,10 @@ def _wall_sample(points: np.ndarray, planes: list[Plane], up: np.ndarray,
     if not walls:
         return np.zeros((0, 3)), 1.0, np.zeros(0, dtype=np.int64)
     every = np.concatenate([planes[k].inliers for k in walls])
-    label = np.repeat(walls, [len(planes[k].inliers) for k in walls])
     pick = _spaced(len(every), SAMPLE_POINTS)
-    return points[every[pick]], len(every) / len(pick), label[pick]
+    ends = np.cumsum([len(planes[k].inliers) for k in walls])
+    label = np.asarray(walls)[np.searchsorted(ends, pick, side="right")]
+    return points[every[pick]], len(every) / len(pick), label
 
 
 def band_radius(height: float, lowest_deg: float) -> float:
@@ -377,12 +379,19 @@ def _area(pts: np.ndarray, normal: np.ndarray) -> float:
 
 def _narrow(pts: np.ndarray, normal: np.ndarray) -> bool:
     """Whether the points, flattened along ``normal``, spread less than MIN_SPREAD_M (one
-    standard deviation) across their narrower direction: too narrow to fit a tilt to."""
+    standard deviation) across their narrower direction: too narrow to fit a tilt to.
+    Measured on at most SPREAD_SAMPLE of them, evenly spaced."""
     if len(pts) <= 3:
         return True
-    flat = pts - np.outer(pts @ normal, normal)
-    spread = np.linalg.eigvalsh(np.cov(flat.T))
-    return bool(np.sqrt(max(spread[1], 0.0)) < MIN_SPREAD_M)
+    q = pts[_spaced(len(pts), SPREAD_SAMPLE)]
+    x, y = _level_axes(normal)
+    a, b = q @ x, q @ y
+    a -= a.mean()
+    b -= b.mean()
+    saa, sbb, sab = (float(a @ a), float(b @ b), float(a @ b))
+    # the smaller eigenvalue of the 2 x 2 covariance, in closed form
+    least = (saa + sbb) / 2 - np.hypot((saa - sbb) / 2, sab)
+    return bool(least < MIN_SPREAD_M**2 * (len(q) - 1))
 
 
 def search_floor(points: np.ndarray, planes: list[Plane], up: np.ndarray, lowest: float,
@@ -528,10 +537,8 @@ def assign_roles(points: np.ndarray, planes: list[Plane], up: np.ndarray,
         # refit on its points near the foot (at most SAMPLE_POINTS of them, evenly spaced);
         # a narrow strip of them (a lidar's ring on the floor) keeps the plane's tilt
         pts = points[p.inliers[_spaced(len(p.inliers), SAMPLE_POINTS)]]
-        rel = pts + p.offset * p.normal
-        rel -= np.outer(rel @ p.normal, p.normal)
-        near = np.einsum("ij,ij->i", rel, rel) < (near_radius(p.offset, lowest)
-                                                  + NEAR_RADIUS_M) ** 2
+        d2 = np.einsum("ij,ij->i", pts, pts) - (pts @ p.normal) ** 2    # as in _supports
+        near = d2 < (near_radius(p.offset, lowest) + NEAR_RADIUS_M) ** 2
         pts = pts[near] if near.sum() >= 50 else pts
         if _narrow(pts, p.normal):
             normal, offset = p.normal, float(-np.median(pts @ p.normal))
