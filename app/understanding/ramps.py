@@ -23,17 +23,20 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
            returns: np.ndarray, flat_r: np.ndarray, inside_r: np.ndarray) -> list[FloorHazard]:
     """Sloped surfaces beside the floor, from ``slope_min_deg`` to ``ramp_max_deg`` steep (a
     sunken floor's short ramp may be steeper than a sloped floor the user stands on), read
-    from the height map of the ``returns`` near the ground: a ramp too small for a plane of
-    its own among the cloud's planes is still a sloped stretch of cells.
+    from the height map of the downsampled cloud near the ground: a ramp too small for a
+    plane of its own among the cloud's planes is still a sloped stretch of cells.
 
-    Every cell with one surface (its returns within ``flat_sd_m``) gets the plane fitted to
-    the cells around it (``ramp_window_cells`` each way, at least ``ramp_fill_share`` of them
-    seen); where that plane is tilted in range and fits within ``ramp_fit_sd_m`` the cell is
-    sloped (a step, a shadow's two levels or a flight's treads fit no plane). Sloped cells
-    that tilt one way are one ramp, with the cells beside them that lie on its plane, when it
-    spans at least ``min_step_m`` of height and touches the walkable floor. One steeper than
-    the floor may be (``analysis.ramp_max_deg``) is a ramp only when its returns hold no
-    flight either way along it."""
+    Around the surfaces off the floor (``ramp_min_cells`` cells or more together), every cell
+    with one surface (its returns within ``flat_sd_m``) gets the plane fitted to the cells
+    around it (``ramp_window_cells`` each way, at least ``ramp_fill_share`` of them seen);
+    where that plane is tilted in range and fits within ``ramp_fit_sd_m`` the cell is sloped
+    (a step, a shadow's two levels or a flight's treads fit no plane). Sloped cells that
+    tilt one way (``ramp_coherence``) are one ramp, with the cells beside them that lie on
+    its plane and nearer to it than to the floor, when it spans at least ``min_step_m`` of
+    height and ``ramp_min_length_m`` down its slope and touches the walkable floor; the
+    ``returns`` over it must cover its length. One steeper than the floor may be
+    (``analysis.ramp_max_deg``) is a ramp only when its returns hold no flight either way
+    along it."""
     spec = a.grid.spec
     size = spec.shape[0] * spec.shape[1]
     # the height map from the downsampled cloud (a few centroids a cell, every sparse return)
@@ -73,16 +76,18 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
     grad = np.hypot(slope[0], slope[1])
     window = (2 * r + 1) ** 2
     with np.errstate(invalid="ignore"):
-        sloped = (grow(off_floor, r) & surface & (seen >= fp.ramp_fill_share * window)
+        sloped = (surface & (seen >= fp.ramp_fill_share * window)
                   & (grad >= np.tan(np.radians(fp.slope_min_deg)))
                   & (grad <= np.tan(np.radians(fp.ramp_max_deg))) & (rms <= fp.ramp_fit_sd_m)
-                  & ~claimed)
+                  & grow(off_floor, r) & ~claimed)
     if not sloped.any():
         return []
     h = returns[:, 2]
     near = inside_r & (h > -1.0) & (h < 0.5)
     walk = a.grid.cells == WALKABLE
-    labels, count = components(sloped, diagonal=True)
+    # sloped cells one cell apart are one stretch (a far ramp's cells are seen in rows)
+    labels, count = components(grow(sloped, 1), diagonal=True)
+    labels = np.where(sloped, labels, -1)
     sizes = np.bincount(labels[labels >= 0], minlength=count)
     out = []
     low = None                                      # mean height below the floor, per cell
