@@ -476,7 +476,9 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
     # structure: the floor, the ceiling and the planes that became walls (a cupboard's front
     # is a vertical plane too, but no wall)
     roles = np.array(a.roles + ["none"], dtype=object)
-    wall_planes = {k for w in a.walls for k in (w.planes or (w.plane,))}
+    hung = a.context["hung_walls"] = _hung_walls(a, p)
+    wall_planes = {k for i, w in enumerate(a.walls) if i not in hung
+                   for k in (w.planes or (w.plane,))}
     for k, r in enumerate(a.roles):
         if r == "wall" and k not in wall_planes:
             roles[k] = "other"
@@ -490,6 +492,8 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
     ok &= ~((foot2 < p.stand_radius_m ** 2) & (z < a.floor.offset + 0.1))
     doors = _open_doors(a)
     for k, w in enumerate(a.walls):                 # a wall's own clutter: frames, leaves
+        if k in hung:
+            continue
         d = q[:, :2] @ w.normal + w.offset
         s = q[:, :2] @ w.direction
         ok &= ~((np.abs(d) < WALL_CLEAR_M) & (s > w.s0 - 0.1) & (s < w.s1 + 0.1))
@@ -519,6 +523,29 @@ def _object_returns(a: Analysis, cfg: AnalysisConfig,
         ok &= ~(inside & grown.ravel()[cell] & (q[:, 2] <= filled.ravel()[cell] + 0.15))
     idx = idx[ok]
     return pts[idx], a.plane_of[idx]
+
+
+HUNG_WALL_M = 1.2            # a 'wall' shorter than this, all of it at hanging height ...
+HUNG_FOOT_M = 0.3            # ... but for a post this wide at most, hangs
+
+
+def _hung_walls(a: Analysis, p: ObjectParams) -> set[int]:
+    """The walls (indices in ``a.walls``) that are boards hung up high (a sign at head
+    height, seen flat on, is a vertical plane too, with the post it hangs on): shorter than
+    ``HUNG_WALL_M``, and their returns below ``hanging_m`` span at most ``HUNG_FOOT_M`` along
+    them (none, or a post's). They are objects, and overhangs, not structure."""
+    out = set()
+    for i, w in enumerate(a.walls):
+        if w.s1 - w.s0 >= HUNG_WALL_M:
+            continue
+        on = np.isin(a.plane_of, list(w.planes or (w.plane,)))
+        low = on & (a.user_points[:, 2] < p.hanging_m)
+        if not on.any() or low.sum() >= on.sum() / 2:
+            continue
+        s = a.user_points[low, :2] @ w.direction
+        if len(s) < 2 or float(np.subtract(*_pct(s, [98, 2]))) <= HUNG_FOOT_M:
+            out.add(i)
+    return out
 
 
 def _open_doors(a: Analysis) -> dict[int, list[tuple[float, float]]]:
@@ -954,8 +981,9 @@ def _door_leaf(s: Shape, members: np.ndarray, a: Analysis) -> bool:
             and s.height - s.bottom >= 1.0):
         return False
     xy = members[:, :2]
+    hung = a.context.get("hung_walls", set())
     return any(float(np.min(np.abs(xy @ w.normal + w.offset))) < THROUGH_FROM_M + 0.1
-               for w in a.walls)
+               for k, w in enumerate(a.walls) if k not in hung)
 
 
 @functools.cache

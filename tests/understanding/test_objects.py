@@ -418,3 +418,15 @@ def test_a_top_along_a_wall_and_near_it_is_against_it():
     assert not ob._against_a_wall(replace(desk, centre=(2.0, 0.0)), a)      # a metre off
     assert not ob._against_a_wall(replace(desk, yaw=0.0), a)               # end on to it
     assert not ob._against_a_wall(replace(desk, centre=(2.65, 3.0)), a)    # past its end
+
+
+def test_a_sign_facing_the_scanner_on_its_post_is_an_overhang_not_a_wall():
+    # seen flat on, the sign and its post make one short vertical plane, as a wall's piece
+    # would; but all of it but the post hangs at head height
+    pole = {"class": "pole", "position": [2.45, 3.45], "size": [0.08, 0.08, 2.6]}
+    sign = {"class": "sign", "position": [2.45, 3.0], "size": [0.8, 0.04, 0.4], "yaw": 90,
+            "elevation": 1.55}
+    m = model_of(objects=[pole, sign])
+    over = [h for h in m["hazards"] if h["type"] == "overhang"]
+    assert len(over) == 1 and abs(over[0]["height"] - 1.55) < 0.1, m["hazards"]
+    assert abs(over[0]["distance"] - 1.45) < 0.3
