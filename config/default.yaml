@@ -172,8 +172,9 @@ analysis:
       raised_band_m: 1.0
       # ... made of the cells with no floor and at least this many such returns ...
       stairs_returns: 3
-      # ... or, for a platform only, this many (its top seen at a grazing angle holds few
-      # returns a cell, too few to tell treads).
+      # ... or, in a second look at the cells left, this many (a platform's top seen at a
+      # grazing angle, a flight's treads seen from its side: few returns a cell; a flight
+      # still needs its treads in the returns' profile).
       raised_returns: 2
       # A surface this far below the floor (metres) counts even where its edge is hidden.
       deep_m: 0.3

@@ -52,7 +52,10 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     top = max(p.ceiling_free_m, cfg.z_max_m, p.raised_band_m, 0.5)
     sub = np.flatnonzero(a.full_user_points[:, 2] < top)
     pts = a.full_user_points[sub]
-    flat, inside = spec.cells(pts[:, :2])
+    if a.full_cells is not None:         # every return's cell, from the pipeline
+        flat, inside = np.take(a.full_cells[0], sub), np.take(a.full_cells[1], sub)
+    else:
+        flat, inside = spec.cells(pts[:, :2])
     h = pts[:, 2]
     tol = cfg.floor_tolerance_m
     found: list[FloorHazard] = []
@@ -62,13 +65,22 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found += ramps
 
     # lower regions: cells whose returns lie below the floor; near ones merged into one
-    below = inside & (h < -tol) & (h > -5.0)
-    med_below, n_below = medians(flat[below], h[below], size)
-    _, _, sd_below = cell_stats(flat[below], h[below], size)
+    # (the returns below the floor, once: every rule about lower levels reads only them)
+    under = np.flatnonzero(inside & (h < -min(tol, p.lower_seen_m)) & (h > -5.0))
+    n_deep = np.bincount(flat[under[h[under] < -p.lower_seen_m]], minlength=size)
+    below = np.zeros(len(h), dtype=bool)
+    below[under[h[under] < -tol]] = True
+    n_below = np.bincount(flat[below], minlength=size)
     floor_n = grid.floor.ravel()
-    lower = ((n_below >= 2) & (n_below > floor_n)).reshape(spec.shape) & ~claimed
+    lower = (n_below >= 2) & (n_below > floor_n)
+    # levels only where a lower region can be (the sort for the medians is the cost)
+    below &= lower[flat]
+    med_below, _ = medians(flat[below], h[below], size)
+    _, _, sd_below = cell_stats(flat[below], h[below], size)
+    lower = lower.reshape(spec.shape) & ~claimed
     walkable = grid.cells == WALKABLE
-    labels, count = components(grow(lower, p.merge_cells) & ~walkable, diagonal=True)
+    labels, count = components(grow(lower, p.merge_cells) & ~walkable, diagonal=True) \
+        if lower.any() else (None, 0)
     for k in range(count):
         region = (labels == k) & lower
         if region.sum() < 3:
@@ -106,21 +118,31 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
 
     found = _merge_lower(found, spec.shape)
 
-    # raised regions: no floor, returns a little above it (walls' own returns left out)
+    # raised regions: no floor, returns a little above it (walls' own returns left out).
+    # Only cells with no floor can be raised, and the floor's cells beside them hold a
+    # flight's first riser: the returns elsewhere tell nothing here (most of them: walls,
+    # furniture over the floor), so the wall test and the sort read only the returns there
+    # (``near``: indices into ``pts``), from the floor up to ``z_max_m``
     band = inside & (h > cfg.obstacle_min_height_m) & (h <= p.raised_band_m)
-    on_walls = _on_walls(a, cfg, band, sub)
-    band &= ~on_walls
-    med_up, n_up = medians(flat[band], h[band], size)
-    _, _, sd_up = cell_stats(flat[band], h[band], size)
+    few = min(p.stairs_returns, p.raised_returns)
+    maybe = (np.bincount(flat[band], minlength=size) >= few) & (floor_n == 0)
+    near = np.flatnonzero(grow(maybe.reshape(spec.shape), 2).ravel()[flat] & inside
+                          & (h > -tol) & (h <= cfg.z_max_m))
+    n_pts, n_flat = np.take(pts, near, axis=0), flat[near]
+    n_h = n_pts[:, 2]
+    off_walls = ~_on_walls(a, cfg, np.ones(len(near), dtype=bool), sub[near])
+    n_band = off_walls & (n_h > cfg.obstacle_min_height_m) & (n_h <= p.raised_band_m)
+    med_up, n_up = medians(n_flat[n_band], n_h[n_band], size)
+    _, _, sd_up = cell_stats(n_flat[n_band], n_h[n_band], size)
     raised_top = np.full(spec.shape, np.nan)
-    # first the cells with ``stairs_returns`` such returns (stairs and platforms), then the
-    # sparser ones left, with ``raised_returns`` (platforms only: a platform's top seen at a
-    # grazing angle holds few returns a cell, too few to tell treads)
-    for need, stairs_too in ((p.stairs_returns, True), (p.raised_returns, False)):
-        if not stairs_too and need >= p.stairs_returns:
-            break
-        _raised_regions(a, cfg, p, need, stairs_too, found, claimed, raised_top, pts, flat,
-                        inside, sub, band, on_walls, med_up, n_up, sd_up)
+    # first the cells with ``stairs_returns`` such returns, then the sparser ones left, with
+    # ``raised_returns`` (a platform's top seen at a grazing angle holds few returns a cell;
+    # so do a flight's treads seen from its side, one of them hidden behind the next: the
+    # profile of the returns, not the cells' counts, tells treads)
+    for need in [p.stairs_returns] + ([p.raised_returns]
+                                      if p.raised_returns < p.stairs_returns else []):
+        _raised_regions(a, p, need, found, claimed, raised_top, n_pts, n_flat, off_walls,
+                        med_up, n_up, sd_up)
 
     if a.context.get("setting") == "outdoors":
         # outdoors the ground tilts: steps are measured across their edges, not against the
@@ -146,29 +168,30 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     near_steps = grow(flights, 2)
     found = [f for f in found if not f.type.startswith("ramp")
              or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
-    found += _possible_drops(a, p, claimed, flat, inside, h)
+    found += _possible_drops(a, p, claimed, flat, inside, h, n_deep)
     a.context["floor_hazards"] = found
     a.context["structure_cells"] = claimed
     a.context["raised_top"] = raised_top
 
 
-def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need: int,
-                    stairs_too: bool, found: list[FloorHazard], claimed: np.ndarray,
-                    raised_top: np.ndarray, pts: np.ndarray, flat: np.ndarray,
-                    inside: np.ndarray, sub: np.ndarray, band: np.ndarray, on_walls: np.ndarray,
-                    med_up: np.ndarray, n_up: np.ndarray, sd_up: np.ndarray) -> None:
-    """Stairs up (with ``stairs_too``) and platforms among the cells with no floor and at
-    least ``need`` returns a little above it; adds them to ``found``, their cells to
-    ``claimed`` and their top to ``raised_top``; ``on_walls`` gains the tests it needs."""
+def _raised_regions(a: Analysis, p: FloorHazardParams, need: int, found: list[FloorHazard],
+                    claimed: np.ndarray, raised_top: np.ndarray, pts: np.ndarray,
+                    flat: np.ndarray, off_walls: np.ndarray, med_up: np.ndarray,
+                    n_up: np.ndarray, sd_up: np.ndarray) -> None:
+    """Stairs up and platforms among the cells with no floor and at least ``need`` returns
+    a little above it (``n_up``, per cell, with their median ``med_up`` and spread ``sd_up``);
+    adds them to ``found``, their cells to ``claimed`` and their top to ``raised_top``.
+
+    ``pts`` (with their map cells ``flat``) are the returns in and around the cells that may
+    be raised, from the floor up, ``off_walls`` those on no wall's plane."""
     spec = a.grid.spec
     res = spec.resolution
-    h = pts[:, 2]
-    tol = cfg.floor_tolerance_m
     floor_n = a.grid.floor.ravel()
     raised = ((n_up >= need) & (floor_n == 0)).reshape(spec.shape) & ~claimed
-    # the raised regions' profiles need the rest of their returns tested too
-    on_walls |= _on_walls(a, cfg, inside & raised.ravel()[np.where(inside, flat, 0)]
-                          & (h > -tol) & (h <= cfg.z_max_m) & ~band & ~on_walls, sub)
+    # a flight of two steps from cells this sparse, outdoors, may be the ground's own slope
+    # or a kerb onto a sloping pavement: there it needs three
+    least_steps = 3 if need < p.stairs_returns and a.context.get("setting") == "outdoors" \
+        else 2
     labels, count = components(grow(raised, 1), diagonal=False)   # bridge one-cell gaps
     for k in range(count):
         region = (labels == k) & raised
@@ -193,12 +216,12 @@ def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need
                     break
         cells = np.argwhere(region)
         # stairs only from consistent riser and tread pairs along the flight's profile
-        ps, pz = region_profile(region, spec, pts, flat, inside,
-                                 (h > -tol) & (h <= cfg.z_max_m) & ~on_walls) \
-            if stairs_too else (np.zeros(0), np.zeros(0))
-        fl = flight(ps, pz, a.floor.offset, p) if stairs_too and (st is not None
-                                                                   or len(lv) >= 2) else None
-        if fl is not None and fl.steps >= 2:
+        fl = None
+        if st is not None or len(lv) >= 2:
+            # (every return here is on the map: off the walls is all it takes)
+            ps, pz = region_profile(region, spec, pts, flat, off_walls, off_walls)
+            fl = flight(ps, pz, a.floor.offset, p)
+        if fl is not None and fl.steps >= least_steps:
             # the first riser stands on floor cells: those just before the flight that hold
             # returns of its height as well belong to it
             riser = grow(region, 2) & ~region & (n_up.reshape(spec.shape) >= 3) & ~claimed
@@ -223,11 +246,17 @@ def _raised_regions(a: Analysis, cfg: AnalysisConfig, p: FloorHazardParams, need
 
 
 DOWN_RANK = {"step_down": 0, "stairs_down": 1, "drop_off": 2}
+LEVEL_GAP_M = 0.04      # surfaces this close in height are one level (``levels``' own gap)
 
 
 def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[FloorHazard]:
-    """One hazard for one edge: lower regions within a metre of each other are merged (the
-    more dangerous type and the deeper height win)."""
+    """One hazard for one edge: lower regions within a metre of each other at one level are
+    merged (the more dangerous type and the deeper height win).
+
+    One level is what :func:`levels` counts as one surface: heights within ``LEVEL_GAP_M``.
+    Lower surfaces further apart are two hazards even when near (a sunken floor beside the
+    road beyond a kerb): merged, one of them would go unsaid and the hazard's nearest point
+    would lie between them, on neither."""
     lower = [h for h in found if h.type in DOWN_RANK]
     rest = [h for h in found if h.type not in DOWN_RANK]
     merged: list[FloorHazard] = []
@@ -236,7 +265,7 @@ def _merge_lower(found: list[FloorHazard], shape: tuple[int, int]) -> list[Floor
         mask[h.cells[:, 0], h.cells[:, 1]] = True
         near = grow(mask, 10)
         for m in merged:
-            alike = abs(m.height - h.height) <= 0.08 or m.extra.get("possible") \
+            alike = abs(m.height - h.height) <= LEVEL_GAP_M or m.extra.get("possible") \
                 or h.extra.get("possible")
             if alike and near[m.cells[:, 0], m.cells[:, 1]].any():
                 m.cells = np.unique(np.concatenate([m.cells, h.cells]), axis=0)
@@ -297,7 +326,7 @@ def _in_reach(a: Analysis, ground_m: np.ndarray) -> np.ndarray:
 
 
 def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat: np.ndarray,
-                    inside: np.ndarray, h: np.ndarray) -> list[FloorHazard]:
+                    inside: np.ndarray, h: np.ndarray, n_deep: np.ndarray) -> list[FloorHazard]:
     """Floor edges followed, away from the scanner, by ``empty_run_cells`` cells with no return.
 
     Such an edge is a possible drop-off with evidence (may be urgent) when its lower level is
@@ -306,18 +335,18 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
     ``runup_cells`` dense floor cells before it) and no floor is seen beyond it; otherwise the
     floor's returns are merely sparse or missing there: unknown floor (``"none"``, never
     urgent, and only within ``unknown_floor_range_m``). Its depth is not known (height 0).
-    Only the floor cells in range are followed along their rays (a few thousand of the map's
+    ``n_deep`` counts each cell's returns ``lower_seen_m`` or more below the floor. Only the
+    floor cells in range are followed along their rays (a few thousand of the map's
     cells), and only the edges among them looked behind.
     """
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
     low = inside & (h < p.ceiling_free_m)
-    deep = np.bincount(flat[inside & (h < -p.lower_seen_m) & (h > -5.0)], minlength=size)
     gx, gy = spec.centers()
     dist = np.hypot(gx, gy)
     walk = ((grid.cells == WALKABLE) & (dist <= p.drop_range_m) & (dist > 0.3)
-            & ~grow(claimed, 2 * p.merge_cells))
+            & ~(grow(claimed, 2 * p.merge_cells) if claimed.any() else claimed))
     cand = np.flatnonzero(walk.ravel())
     if len(cand) == 0:
         return []
@@ -363,7 +392,7 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
         f, ok = along(k, clip=False)
         f = np.clip(f, 0, size - 1)
         floor_seen = ok & (cells_flat[f] == WALKABLE)
-        lower |= ok & (deep[f] >= 2) & clear
+        lower |= ok & (n_deep[f] >= 2) & clear
         clear &= ~floor_seen
         runup &= ~floor_seen
     edge = np.zeros(size, dtype=bool)

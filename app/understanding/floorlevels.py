@@ -30,10 +30,11 @@ def medians(flat: np.ndarray, h: np.ndarray, size: int) -> tuple[np.ndarray, np.
     med = np.full(size, np.nan)
     if len(flat) == 0:
         return med, n
-    # the values sorted within each cell: a quick sort of the values, then a stable one of
-    # the cells (as a lexical sort orders them, but faster)
-    order = np.argsort(h)
-    order = order[np.argsort(flat[order], kind="stable")]
+    # the values sorted within each cell: one quick sort of the cell plus the value scaled
+    # into [0, 0.5) (the order of a lexical sort, values closer than a billionth of their
+    # span apart aside, but several times faster)
+    lo, span = float(h.min()), float(np.ptp(h)) or 1.0
+    order = np.argsort(flat + (h - lo) * (0.5 / span))
     f, v = flat[order], h[order]
     starts = np.flatnonzero(np.r_[True, f[1:] != f[:-1]])
     counts = np.diff(np.r_[starts, len(f)])
@@ -169,15 +170,22 @@ def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardPar
     do (treads at or above the sensor's eye hide and only their risers show). What breaks
     the pattern (edge points, a rail, clutter) is passed over; no step within a run's length
     ends the flight, so the background above the top tread adds nothing.
+
+    The lowest treads may be hidden (below the sensor's nearest reach, or behind the tread
+    above them seen from the side): a flight may also start from a tread higher than one
+    rise, when three treads or more are seen and the first stands a whole number of their
+    rises (within a fifth) above the floor; the hidden treads are counted as steps.
     """
     ev = profile_levels(s, z, same_m=same_m)
     best: Flight | None = None
     for i, (s0, l0, nb0, f0, _) in enumerate(ev):
         floor = next((e[1] for e in ev[:i][::-1] if abs(e[1]) < same_m), 0.0)
-        if not (f0 and nb0 >= 2 and p.rise_min_m <= l0 - floor <= p.rise_max_m):
+        first = l0 - floor
+        hidden_below = first > p.rise_max_m
+        if not (f0 and nb0 >= 2 and first >= p.rise_min_m):
             continue
         # risers where the surfaces change level (midway across what hides the change)
-        at, rises, cur, cur_end = [s0], [l0 - floor], l0, s0 + nb0 * 0.02
+        at, rises, cur, cur_end = [s0], [] if hidden_below else [first], l0, s0 + nb0 * 0.02
         for s1, l1, nb1, f1, _ in ev[i + 1:]:
             if abs(l1 - cur) < same_m:
                 cur_end = max(cur_end, s1 + nb1 * 0.02)
@@ -187,11 +195,11 @@ def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardPar
             # (its tread hidden at or above the sensor's eye) is where it starts
             riser = (cur_end + s1) / 2.0 if seen else s1
             r, run = l1 - cur, riser - at[-1]
-            hidden = not seen and len(rises) >= 2
+            hidden = not seen and len(at) >= 2
             # the first tread's near edge may hide behind the floor's cells: no least run
             ok = (p.rise_min_m <= r <= p.rise_max_m and run <= p.run_max_m
                   and (len(at) == 1 or run >= p.run_min_m) and (seen or hidden))
-            if ok and len(rises) >= 2:
+            if ok and len(at) >= 2:     # two rises known (one when the first is hidden)
                 mr = float(np.median(rises))
                 ok = abs(r - mr) <= consistent * mr
                 if ok and len(at) >= 4:
@@ -203,18 +211,33 @@ def flight(s: np.ndarray, z: np.ndarray, sensor_height: float, p: FloorHazardPar
                 cur, cur_end = l1, s1 + nb1 * 0.02
             elif s1 - at[-1] > p.run_max_m:
                 break
-        if best is None or len(at) > best.steps:
-            best = Flight(len(at), float(np.median(rises)), at[0], cur)
+        rise = float(np.median(rises)) if rises else 0.0
+        steps, start = len(at), at[0]
+        if hidden_below:
+            # the treads below the first seen: a whole number of rises, none of them seen
+            below = first / rise if len(at) >= 3 else 0.0
+            if round(below) < 2 or abs(below - round(below)) > 0.2:
+                continue
+            steps += int(round(below)) - 1
+            start -= (int(round(below)) - 1) * float(np.median(np.diff(at)))
+        if best is None or steps > best.steps:
+            best = Flight(steps, rise, start, cur)
     return best
 
 
 def region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
-                    inside: np.ndarray, keep: np.ndarray,
-                    half_width_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+                   inside: np.ndarray, keep: np.ndarray, half_width_m: float = 0.5,
+                   tops_m: float | None = 0.03) -> tuple[np.ndarray, np.ndarray]:
     """The returns over a region's cells as a profile up the flight: distance along its
     uphill direction (a plane fitted to the returns; the line of sight to the region's
     nearest cell when they are level) and height, within ``half_width_m`` of the line
-    through the region's middle."""
+    through the region's middle.
+
+    The plane is fitted to each cell's top surface only (its returns within ``tops_m`` of its
+    highest; all of them with None): a flight seen from its side shows its side face, a wall of
+    returns at one across-distance from the floor up to each tread, which tilts a plane
+    fitted to all returns across the flight; the face's top is the treads' edge, in line.
+    """
     gx, gy = spec.centers()
     d = np.hypot(gx, gy)
     r, c = np.unravel_index(np.argmin(np.where(region, d, np.inf)), region.shape)
@@ -224,7 +247,14 @@ def region_profile(region: np.ndarray, spec, pts: np.ndarray, flat: np.ndarray,
     if len(xy) < 20:
         return np.zeros(0), np.zeros(0)
     middle = xy.mean(axis=0)
-    coef = np.linalg.lstsq(np.c_[xy - middle, np.ones(len(xy))], z, rcond=None)[0]
+    fit = np.ones(len(z), dtype=bool)
+    if tops_m is not None:
+        cell = flat[sel]
+        highest = np.full(region.size, -np.inf)
+        np.maximum.at(highest, cell, z)
+        fit = z >= highest[cell] - tops_m
+    coef = np.linalg.lstsq(np.c_[xy[fit] - middle, np.ones(int(fit.sum()))], z[fit],
+                           rcond=None)[0]
     if np.hypot(coef[0], coef[1]) > 0.05:             # steeper than 1 in 20: a flight's way
         axis = coef[:2] / np.hypot(coef[0], coef[1])
     rel = xy - middle

@@ -31,7 +31,7 @@ class FloorHazardParams:
     min_raised_area_m2: float = _rng(0, 100)       # a raised region smaller is no step
     raised_band_m: float = _rng(0.1, 3)            # returns up to this height describe it
     stairs_returns: int = _rng(1, 100)             # ... cells with this many returns in it
-    raised_returns: int = _rng(1, 100)             # ... or this many, for a platform only
+    raised_returns: int = _rng(1, 100)             # ... or this many, in a second look
     deep_m: float = _rng(0.05, 5)                  # this far below counts with its edge hidden
     merge_cells: int = _rng(0, 50)                 # lower cells this close are one hazard
     flat_sd_m: float = _rng(0.001, 0.5)            # a cell this tight is a level surface

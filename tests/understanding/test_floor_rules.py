@@ -148,3 +148,73 @@ def test_unknown_floor_kerbs_and_slopes_are_said_as_such(config):
         .startswith("Kerb down")
     assert "12 percent slope" in say({"type": "ramp_up", "gradient_percent": 12,
                                       "height": 0.1, **where})
+
+
+def test_a_flight_whose_lowest_treads_are_hidden_counts_them(fp):
+    """Seen from a high sensor close by, the first two treads lie in its blind zone: the
+    flight starts at the third (three rises up) and the hidden two count as steps."""
+    from app.understanding.floorhazards import flight
+
+    rise = 0.16
+    fl = flight(*_profile([rise * (k + 3) for k in range(4)], first=1.1), 1.8, fp)
+    assert fl is not None and fl.steps == 6
+    assert fl.rise == pytest.approx(rise, abs=0.01)
+    assert fl.top == pytest.approx(6 * rise, abs=0.01)
+    assert fl.first_riser == pytest.approx(1.1 - 2 * 0.28, abs=0.08)
+
+
+def test_hidden_treads_need_three_seen_and_a_whole_number_of_rises(fp):
+    from app.understanding.floorhazards import flight
+
+    # two treads seen only: a table beside a chair's seat as much as a flight
+    fl = flight(*_profile([0.48, 0.64], first=1.1), 1.8, fp)
+    assert fl is None or fl.steps < 2
+    # the first seen 2.5 rises up: no whole number of hidden treads, no flight from there
+    fl = flight(*_profile([0.40, 0.56, 0.72, 0.88], first=1.1), 1.8, fp)
+    assert fl is None or fl.steps < 2
+
+
+def test_a_flight_seen_from_its_side_is_profiled_along_its_treads(config, fp):
+    """A flight rising along y, seen from its side: its side face (a wall of returns at one x,
+    from the floor to every tread) tilts a plane fitted to all returns across the flight;
+    the cells' tops give the way up, and the profile along it counts every step."""
+    from app.analysis.grid import GridSpec
+    from app.understanding.floorhazards import flight
+    from app.understanding.floorlevels import region_profile
+
+    spec = GridSpec.around_user(config.analysis)
+    rng = np.random.default_rng(2)
+    rise, run, steps = 0.18, 0.3, 8
+    tx, ty = rng.uniform(2.0, 3.0, 6000), rng.uniform(0.0, steps * run, 6000)
+    treads = np.stack([tx, ty, rise * (np.floor(ty / run) + 1)], axis=1)
+    fy = rng.uniform(0.0, steps * run, 3000)                    # the side face at x = 2
+    face = np.stack([np.full(fy.size, 2.0), fy, rng.uniform(0, 1, fy.size)
+                     * rise * (np.floor(fy / run) + 1)], axis=1)
+    pts = np.concatenate([treads, face]) + rng.normal(0.0, 0.003, (9000, 3))
+    flat, inside = spec.cells(pts[:, :2])
+    size = spec.shape[0] * spec.shape[1]
+    region = (np.bincount(flat[inside], minlength=size) > 0).reshape(spec.shape)
+    keep = np.ones(len(pts), dtype=bool)
+    s, z = region_profile(region, spec, pts, flat, inside, keep)
+    assert np.ptp(s) > 0.8 * steps * run              # along the flight, all of it
+    fl = flight(s, z, 1.7, fp)
+    assert fl is not None and fl.steps == steps
+    assert fl.rise == pytest.approx(rise, abs=0.01)
+    s, z = region_profile(region, spec, pts, flat, inside, keep, tops_m=None)   # all returns
+    fl = flight(s, z, 1.7, fp)
+    assert fl is None or fl.steps < steps
+
+
+def test_medians_are_each_cells_middle_value():
+    from app.understanding.floorlevels import medians
+
+    rng = np.random.default_rng(4)
+    flat = rng.integers(0, 50, 3000)
+    h = np.round(rng.normal(0.0, 0.3, 3000), 4)
+    med, n = medians(flat, h, 60)
+    assert np.array_equal(n, np.bincount(flat, minlength=60))
+    for c in range(60):
+        v = np.sort(h[flat == c])
+        assert (np.isnan(med[c]) if len(v) == 0 else med[c] == v[len(v) // 2])
+    empty_med, empty_n = medians(np.zeros(0, dtype=np.int64), np.zeros(0), 5)
+    assert np.isnan(empty_med).all() and not empty_n.any()

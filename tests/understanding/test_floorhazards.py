@@ -161,3 +161,30 @@ def test_a_drop_within_the_sensors_reach_is_still_found():
     drops = _of(m, "drop_off", "step_down", "stairs_down")
     assert drops, m["hazards"]
     assert min(h["distance"] for h in drops) == pytest.approx(2.5, abs=0.4)
+
+
+def test_stairs_up_whose_lowest_treads_hide_below_a_high_scanner_are_stairs():
+    """A flight 0.9 m from a scanner 1.8 m up: its first treads lie where the scan meets no
+    low surface; the treads seen stand whole rises up, and the flight counts all six."""
+    m = scene_model(height=1.8, floor=[{"type": "stairs_up", "start": [1.9, 3.0],
+                                        "width": 1.2, "direction": 0.0, "steps": 6,
+                                        "rise": 0.16, "run": 0.28}])
+    up = _of(m, "stairs_up")
+    assert len(up) == 1 and up[0]["steps"] == 6, m["hazards"]
+    assert up[0]["rise"] == pytest.approx(0.16, abs=0.015)
+    assert not _of(m, "ramp_up", "ramp_down"), m["hazards"]
+
+
+def test_sunken_floors_at_two_levels_side_by_side_are_two_hazards():
+    """8 and 14 centimetres down, 20 cm apart: two hazards, each as deep as its own floor
+    (one merged hazard said one depth and stood between them); at one level, one hazard."""
+    two = scene_model(floor=[{"type": "step", "region": [2.5, 1.0, 4.0, 2.9], "height": -0.08},
+                             {"type": "step", "region": [2.5, 3.1, 4.0, 5.0], "height": -0.14}])
+    downs = sorted(_of(two, "step_down"), key=lambda h: h["height"])
+    assert len(downs) == 2, two["hazards"]
+    assert downs[0]["height"] == pytest.approx(-0.14, abs=0.015)
+    assert downs[1]["height"] == pytest.approx(-0.08, abs=0.015)
+    assert downs[0]["position"][1] > 0.1 > -0.1 > downs[1]["position"][1]   # left, right
+    one = scene_model(floor=[{"type": "step", "region": [2.5, 1.0, 4.0, 2.9], "height": -0.10},
+                             {"type": "step", "region": [2.5, 3.1, 4.0, 5.0], "height": -0.11}])
+    assert len(_of(one, "step_down")) == 1, one["hazards"]
