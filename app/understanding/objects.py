@@ -153,12 +153,18 @@ def shape_of(pts: np.ndarray, legs: bool = False, tall_m: float = 0.72) -> Shape
                            & (share >= np.roll(share, -1)))
     levels = int(len(peaks))
     seat_band = share[int(0.35 / 0.05):int(0.55 / 0.05)].sum()
-    return Shape(length=max(length, 0.05), width=max(width, 0.05), height=height,
+    # measured only for the sizes whose rules read them (the same classes, less work): open
+    # boards for tall things, a circle for small ones, a stem or a head for lamp and person
+    L = max(length, 0.05)
+    return Shape(length=L, width=max(width, 0.05), height=height,
                  top_share=float(np.mean(z > height - 0.15)),
                  mid_share=float(np.mean((z > 0.15) & (z < max(height - 0.2, 0.2)))),
-                 levels=levels, seat=bool(seat_band > 0.2), hollow=_hollow(pts[:, :2], axes[3]),
-                 round=_round(pts[z < height - 0.05, :2]), mid_width=_mid_width(pts),
-                 head_ratio=_head_ratio(pts, height),
+                 levels=levels, seat=bool(seat_band > 0.2),
+                 hollow=height >= 1.0 and _hollow(pts[:, :2], axes[3]),
+                 round=L <= 0.6 and _round(pts[z < height - 0.05, :2]),
+                 mid_width=_mid_width(pts) if 1.1 <= height <= 2.05 and L <= 0.6 else 0.0,
+                 head_ratio=_head_ratio(pts, height) if 1.4 <= height <= 2.05 and L <= 0.7
+                 else 1.0,
                  centre=(float(centre[0]), float(centre[1])), yaw=yaw,
                  bottom=float(zs[min(2, len(z) - 1)]), tall_along=along,
                  tall_across=across, legs=legs, mid_cover=_mid_cover(pts, height, axes))
@@ -534,15 +540,22 @@ def _hung_walls(a: Analysis, p: ObjectParams) -> set[int]:
     height, seen flat on, is a vertical plane too, with the post it hangs on): shorter than
     ``HUNG_WALL_M``, and their returns below ``hanging_m`` span at most ``HUNG_FOOT_M`` along
     them (none, or a post's). They are objects, and overhangs, not structure."""
+    short = [i for i, w in enumerate(a.walls) if w.s1 - w.s0 < HUNG_WALL_M]
+    if not short:
+        return set()
+    of_plane = np.full(len(a.roles) + 1, -1)        # each plane's short wall (-1: none)
+    for i in short:
+        of_plane[list(a.walls[i].planes or (a.walls[i].plane,))] = i
+    sel = np.flatnonzero(of_plane[a.plane_of] >= 0)  # one pass over the returns
+    wall_of, pts = of_plane[a.plane_of[sel]], a.user_points[sel]
     out = set()
-    for i, w in enumerate(a.walls):
-        if w.s1 - w.s0 >= HUNG_WALL_M:
-            continue
-        on = np.isin(a.plane_of, list(w.planes or (w.plane,)))
-        low = on & (a.user_points[:, 2] < p.hanging_m)
+    for i in short:
+        w = a.walls[i]
+        on = wall_of == i
+        low = on & (pts[:, 2] < p.hanging_m)
         if not on.any() or low.sum() >= on.sum() / 2:
             continue
-        s = a.user_points[low, :2] @ w.direction
+        s = pts[low, :2] @ w.direction
         if len(s) < 2 or float(np.subtract(*_pct(s, [98, 2]))) <= HUNG_FOOT_M:
             out.add(i)
     return out
