@@ -65,8 +65,11 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found += ramps
 
     # lower regions: cells whose returns lie below the floor; near ones merged into one
-    # (the returns below the floor, once: every rule about lower levels reads only them)
-    under = np.flatnonzero(inside & (h < -min(tol, p.lower_seen_m)) & (h > -5.0))
+    # (the returns below the floor, once: every rule about lower levels reads only them,
+    # found among the cells the map counts any under the floor in)
+    under = np.flatnonzero(inside & (grid.below.ravel() > 0)[flat]) \
+        if p.lower_seen_m >= tol else np.arange(len(h))
+    under = under[(h[under] < -min(tol, p.lower_seen_m)) & (h[under] > -5.0)]
     n_deep = np.bincount(flat[under[h[under] < -p.lower_seen_m]], minlength=size)
     below = np.zeros(len(h), dtype=bool)
     below[under[h[under] < -tol]] = True
@@ -342,7 +345,6 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
     grid = a.grid
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
-    low = inside & (h < p.ceiling_free_m)
     gx, gy = spec.centers()
     dist = np.hypot(gx, gy)
     walk = ((grid.cells == WALKABLE) & (dist <= p.drop_range_m) & (dist > 0.3)
@@ -350,8 +352,16 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
     cand = np.flatnonzero(walk.ravel())
     if len(cand) == 0:
         return []
-    # free: no return below the ceiling, unknown, not claimed by a hazard found already
-    free = ((np.bincount(flat[low], minlength=size) == 0) & (grid.cells.ravel() == UNKNOWN)
+    # free: no return below the ceiling, unknown, not claimed by a hazard found already. An
+    # unknown cell of the map holds no floor, no return under it or just above it, and too
+    # few obstacle returns (to ``z_max_m``): only where it holds some are the returns counted
+    unknown = grid.cells.ravel() == UNKNOWN
+    few = unknown & (grid.obstacle.ravel() > 0)
+    n_low = np.zeros(size, dtype=np.int64)
+    if few.any():
+        pick = np.flatnonzero(inside & few[flat])
+        n_low = np.bincount(flat[pick[h[pick] < p.ceiling_free_m]], minlength=size)
+    free = (unknown & (grid.below.ravel() == 0) & (grid.low.ravel() == 0) & (n_low == 0)
             & ~claimed.ravel())
     cells_flat, floor_flat = grid.cells.ravel(), grid.floor.ravel()
     rows, cols = np.divmod(cand, spec.shape[1])
