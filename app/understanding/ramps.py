@@ -82,45 +82,60 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
                   & grow(off_floor, r) & ~claimed)
     if not sloped.any():
         return []
-    h = returns[:, 2]
-    near = inside_r & (h > -1.0) & (h < 0.5)
+    near = near_cell = None                         # the returns near the ground, their cells
     walk = a.grid.cells == WALKABLE
     # sloped cells one cell apart are one stretch (a far ramp's cells are seen in rows)
     labels, count = components(grow(sloped, 1), diagonal=True)
-    labels = np.where(sloped, labels, -1)
-    sizes = np.bincount(labels[labels >= 0], minlength=count)
+    rr, cc = np.nonzero(sloped)
+    lab_of = labels[rr, cc]
+    order = np.argsort(lab_of, kind="stable")
+    rr, cc, lab_of = rr[order], cc[order], lab_of[order]
+    starts = np.flatnonzero(np.r_[True, lab_of[1:] != lab_of[:-1]])
+    ends = np.r_[starts[1:], len(lab_of)]
     out = []
-    low = None                                      # mean height below the floor, per cell
-    for lab in np.flatnonzero(sizes >= fp.ramp_min_cells):
-        core = labels == lab
+    low = None                      # the surfaces' mean height below the floor, per cell
+    m = r + 2                                       # what a ramp's cells reach round its core
+    for k0, k1 in zip(starts, ends, strict=True):
+        if k1 - k0 < fp.ramp_min_cells:
+            continue
+        # the work is done in the core's neighbourhood only
+        sub = (slice(max(int(rr[k0:k1].min()) - m, 0), int(rr[k0:k1].max()) + m + 1),
+               slice(max(int(cc[k0:k1].min()) - m, 0), int(cc[k0:k1].max()) + m + 1))
+        core = np.zeros(sloped[sub].shape, dtype=bool)
+        core[rr[k0:k1] - sub[0].start, cc[k0:k1] - sub[1].start] = True
+        zs, xs, ys, seen_s = z[sub], px[sub], py[sub], surface[sub] & ~claimed[sub]
         # one way down: the cells' own gradients agree
-        u = slope[:, core] / np.maximum(grad[core], 1e-9)
+        u = slope[:, sub[0], sub[1]][:, core] / np.maximum(grad[sub][core], 1e-9)
         if np.hypot(*u.mean(axis=1)) < fp.ramp_coherence:
             continue
-        coef = _plane(px[core], py[core], z[core])
+        coef = _plane(xs[core], ys[core], zs[core])
         # the ramp's cells: the core and the seen cells beside it on its plane, nearer to it
         # than to the floor (the floor's cells past its top edge fit both)
-        off = np.abs(z - (coef[0] * px + coef[1] * py + coef[2]))
-        on = (surface & grow(core, fp.ramp_window_cells) & ~claimed
-              & (off <= 2 * fp.ramp_fit_sd_m) & (off < np.abs(z)))
+        off = np.abs(zs - (coef[0] * xs + coef[1] * ys + coef[2]))
+        on = seen_s & grow(core, r) & (off <= 2 * fp.ramp_fit_sd_m) & (off < np.abs(zs))
         lab2, _ = components(on, diagonal=True)
-        mask = np.isin(lab2, np.unique(lab2[core & on]))
-        if mask.sum() < fp.ramp_min_cells:
+        mask_s = np.isin(lab2, np.unique(lab2[core & on]))
+        if mask_s.sum() < fp.ramp_min_cells:
             continue
-        coef = _plane(px[mask], py[mask], z[mask])
+        coef = _plane(xs[mask_s], ys[mask_s], zs[mask_s])
         g = float(np.hypot(coef[0], coef[1]))
         tilt = float(np.degrees(np.arctan(g)))
         if not fp.slope_min_deg <= tilt <= fp.ramp_max_deg:
             continue
-        heights = z[mask]
-        if np.ptp(heights) < fp.min_step_m or not touching(mask, walk):
+        heights = zs[mask_s]
+        if np.ptp(heights) < fp.min_step_m or not touching(mask_s, walk[sub]):
             continue
         downhill = -coef[:2] / max(g, 1e-9)
-        if np.ptp(px[mask] * downhill[0] + py[mask] * downhill[1]) + spec.resolution \
+        if np.ptp(xs[mask_s] * downhill[0] + ys[mask_s] * downhill[1]) + spec.resolution \
                 < fp.ramp_min_length_m:
             continue                                # a sloped patch, no way down
-        sel = near & mask.ravel()[np.where(inside_r, flat_r, 0)]
-        pts = returns[sel]
+        mask = np.zeros(spec.shape, dtype=bool)
+        mask[sub] = mask_s
+        if near is None:
+            h = returns[:, 2]
+            near = np.flatnonzero(inside_r & (h > -1.0) & (h < 0.5))
+            near_cell = flat_r[near]
+        pts = returns[near[mask.ravel()[near_cell]]]
         if not _continuous(pts[:, :2] @ downhill):
             continue                                # strips along stair nosings: no slope
         if tilt > cfg.ramp_max_deg:
@@ -129,18 +144,20 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
                    for f in (flight(along, up, a.floor.offset, fp),
                              flight(-along, up, a.floor.offset, fp))):
                 continue
-        centre = np.array([gx[mask].mean(), gy[mask].mean()])
+        centre = np.array([gx[sub][mask_s].mean(), gy[sub][mask_s].mean()])
         going_down = float(downhill @ centre) > 0
         rise = float(np.ptp(heights))
         if low is None:
-            below = near & (h < -cfg.floor_tolerance_m)
-            n_low, low, _ = cell_stats(flat_r[below], h[below], size)
+            below = cloud[:, 2] < -cfg.floor_tolerance_m
+            n_low, low, _ = cell_stats(flat[below], cloud[below, 2], size)
             low = np.where(n_low > 0, low, np.nan).reshape(spec.shape)
         # its edge: the cells beside it, off the floor, whose returns below the floor lie
         # between its foot and its top (they mix its surface with what lies beside it)
         with np.errstate(invalid="ignore"):
-            edge = (grow(mask, 1) & ~mask & ~walk & ~claimed
-                    & (low > heights.min() + cfg.floor_tolerance_m) & (low < heights.max()))
+            edge = np.zeros(spec.shape, dtype=bool)
+            edge[sub] = (grow(mask_s, 1) & ~mask_s & ~walk[sub] & ~claimed[sub]
+                         & (low[sub] > heights.min() + cfg.floor_tolerance_m)
+                         & (low[sub] < heights.max()))
         out.append(FloorHazard("ramp_down" if going_down else "ramp_up",
                                np.argwhere(mask | edge), -rise if going_down else rise,
                                {"slope_deg": round(tilt, 1),
