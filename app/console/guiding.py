@@ -229,7 +229,8 @@ class Guide:
             if blocked is None and not bumped:
                 blocked = self._in_the_way(ins)
             if (blocked is not None or ins.off_route) and self._replan(
-                    blocked, None if bumped else ins.turn_deg):
+                    blocked, None if bumped else ins.turn_deg,
+                    keep=not bumped and not ins.off_route):
                 return
         g.leg, g.last = ins.leg, ins
         s.say(ins.text, "info")
@@ -267,8 +268,8 @@ class Guide:
         c = s.config.console
         found = nearest_obstacle(s.model, c.body_radius_m,
                                  c.body_radius_m + min(c.step_m, ins.distance_m))
-        if found is None:
-            return None
+        if found is None or found[1] < c.body_radius_m:
+            return None          # what the body overlaps already it stands at (a table edge)
         item = found[0]
         if item.get("kind") == "object":
             return str(item.get("class") or "unknown")
@@ -307,7 +308,8 @@ class Guide:
             return s.phraser.join([*why, then])
         return s.msg("walking.blocked_then", blocked=why[0], then=then[:1].lower() + then[1:])
 
-    def _replan(self, what: str | None, way_deg: float | None = None) -> bool:
+    def _replan(self, what: str | None, way_deg: float | None = None,
+                keep: bool = False) -> bool:
         """Plan again from here to the same item; say why and the new way.
 
         Args:
@@ -316,6 +318,12 @@ class Guide:
             way_deg: for an obstacle seen near the way, the turn the old instruction asked
                 for: a new way that turns less than :data:`SAME_WAY_DEG` from it is said
                 without "Blocked" (the way moved a little, nothing stands across it).
+            keep: when no way is found, keep the route being followed (an obstacle seen
+                near the way, not met: the next steps look again, nearer).
+
+        Returns:
+            True when the new way (or that there is none) was said; False when ``keep``
+            and no way was found.
         """
         from app.routes import Pose, describe_route, next_instruction
 
@@ -329,6 +337,8 @@ class Guide:
         arrive = s.config.routes.arrive_m + item_extent(g.item)
         route = planner.plan(target, g.item, arrive) if planner is not None else None
         lead = [self._why(what)] if what else []
+        if route is None and keep:
+            return False
         if route is None:
             text = self._lead(lead, describe_route(None, s.phraser))
             self.close()
