@@ -46,7 +46,11 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
     assert a.full_user_points is not None       # the pipeline sets it before detectors
-    p = detector_params(cfg).floor_hazards
+    # the checked parameters, once per analysis (the other detectors read them there too)
+    params = a.context.get("detector_params")
+    if params is None:
+        params = a.context["detector_params"] = detector_params(cfg)
+    p = params.floor_hazards
     # only returns below the highest height any rule reads (the ceiling's and the upper
     # walls' are many and tell nothing here)
     top = max(p.ceiling_free_m, cfg.z_max_m, p.raised_band_m, 0.5)
@@ -307,11 +311,15 @@ def _seen_beyond(grid: Any, gx: np.ndarray, gy: np.ndarray, dist: np.ndarray,
     the cell and a gap of ``gap_m`` beyond it (half a metre more): the beams went past there.
 
     Per one-degree bearing, the farthest cell with any return (floor, obstacle, wall)."""
-    seen = (grid.cells != UNKNOWN).ravel()
-    az = ((np.arctan2(gy, gx).ravel() + np.pi) * (bins / (2 * np.pi))).astype(np.int64) % bins
+    seen = np.flatnonzero(grid.cells != UNKNOWN)
+    x, y, d = gx.ravel(), gy.ravel(), dist.ravel()
+
+    def bearing(i: np.ndarray) -> np.ndarray:
+        return ((np.arctan2(y[i], x[i]) + np.pi) * (bins / (2 * np.pi))).astype(np.int64) % bins
+
     far = np.zeros(bins)
-    np.maximum.at(far, az[seen], dist.ravel()[seen])
-    return far[az[cand]] > dist.ravel()[cand] + gap_m + 0.5
+    np.maximum.at(far, bearing(seen), d[seen])
+    return far[bearing(cand)] > d[cand] + gap_m + 0.5
 
 
 def _in_reach(a: Analysis, ground_m: np.ndarray) -> np.ndarray:
