@@ -112,7 +112,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         leaf_col = (recessed >= 5) & (recessed >= 0.7 * seen_bins) & ~filled
         door_col |= leaf_col
         lintel = occ[:, int(round(p.door_gap_top_m * 10)) + 1:].any(axis=1)   # wall over a door
-        lintel_near = _spread(_spread(_spread(lintel)))
+        lintel_near = _spread(_spread(_spread(np.asarray(lintel))))
         wall_id = f"wall-{k + 1}"
         crossing = beam_crossings(w, pts, zbuf.height, p.beyond_m, d_all, s_all, z_all)
         candidates: list[tuple[float, float, float, dict]] = []
@@ -180,7 +180,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
         # the wall there) does
         empty = ~(n > 0).reshape(nb, 30)[:, 1:19].any(axis=1)
         bridge = np.zeros(nb, dtype=bool)
-        starts, ends = _runs(empty)
+        starts, ends = _runs(np.asarray(empty))
         bridge[empty] = np.repeat((ends - starts) * BIN_M <= p.window_bridge_m, ends - starts)
         # where the things standing before the wall cast their shadows on it, seen from the
         # scanner: no window can be told there (a lamp's shade leaves a hole above it)
@@ -203,8 +203,8 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
                 continue
             if shadow is None:
                 # the face lies within 12 cm of the line: what may stand 0.1 metres before it
-                m = (d_near > -0.02) & (d_near < w.offset - 0.18)
-                front = np.flatnonzero(m & (rel > 0.1) & (rel < w.offset - 0.3))
+                before_it = (d_near > -0.02) & (d_near < w.offset - 0.18)
+                front = np.flatnonzero(before_it & (rel > 0.1) & (rel < w.offset - 0.3))
                 shadow = _bins_of(_on_wall(w.offset, d_near[front], s_near[front],
                                            z_near[front], zbuf.height), lo, nb)
             if shadow[a0:a1, rows].mean() > p.window_shadow:
