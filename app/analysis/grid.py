@@ -171,10 +171,10 @@ def project(user_points: np.ndarray, cfg: AnalysisConfig,
     spec = GridSpec.around_user(cfg)
     counts, _ = layer_counts(user_points, spec, cfg, cells)
     floor, obstacle, below, low = (np.ascontiguousarray(c) for c in counts)
-    cells = np.full(spec.shape, UNKNOWN, dtype=np.uint8)
-    cells[floor > 0] = WALKABLE
-    cells[obstacle >= cfg.min_obstacle_points] = OBSTACLE
-    return FloorGrid(spec, cells, floor, obstacle, below, low)
+    chars = np.full(spec.shape, UNKNOWN, dtype=np.uint8)
+    chars[floor > 0] = WALKABLE
+    chars[obstacle >= cfg.min_obstacle_points] = OBSTACLE
+    return FloorGrid(spec, chars, floor, obstacle, below, low)
 
 
 def add_points(grid: FloorGrid, user_points: np.ndarray, cfg: AnalysisConfig) -> int:
