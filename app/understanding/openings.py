@@ -244,12 +244,15 @@ def _params(a: Analysis, cfg: AnalysisConfig) -> OpeningParams:
 
 def _sill_across(counts: np.ndarray) -> bool:
     """Whether a gap's layout columns (return counts near the face, 0.1 m rows) show a
-    window's sill: returns across most of its width in one row between 0.3 and 1.6 metres
-    high, and almost none from 0.2 to 0.7 metres above it (a door's gap has nothing across
-    it there; a leaf, closed or turned, fills many rows)."""
-    across = (counts[:, 3:21] > 0).mean(axis=0)        # rows 0.3 .. 2.1 m
-    above = np.array([across[r + 2:r + 7].max() for r in range(13)])
-    return bool(np.any((across[:13] >= 0.6) & (above < 0.2)))
+    window's sill: at least two returns in most of its columns within two rows (a frame
+    bar, between 0.3 and 1.7 metres high), and almost none from 0.2 to 0.7 metres above
+    them (a door's gap has nothing across it there; a leaf, closed or turned, fills many
+    rows; a single return a column is a stray beam)."""
+    rows = counts[:, 3:22]                                # 0.3 .. 2.2 metres
+    bar = ((rows[:, :-1] + rows[:, 1:]) >= 2).mean(axis=0)[:13]     # rows r and r + 1
+    seen = (rows > 0).mean(axis=0)
+    above = np.array([seen[r + 3:r + 8].max() for r in range(13)])
+    return bool(np.any((bar >= 0.6) & (above < 0.2)))
 
 
 def _filled(counts: np.ndarray) -> np.ndarray:
