@@ -764,7 +764,8 @@ def _beside_the_back(members: np.ndarray, s: Shape, p: ObjectParams) -> list[np.
         off = across[end] * side             # how far from the back toward the body
         if float(_pct(q[:, 2], [98])[0]) >= p.tall_part_m \
                 or float(np.ptp(along[end])) > BESIDE_MAX_M \
-                or float(off.min()) < -BACK_THIN_M or float(off.max()) > BESIDE_MAX_M:
+                or float(_pct(off, [2])[0]) < -BACK_THIN_M \
+                or float(_pct(off, [98])[0]) > BESIDE_MAX_M:
             continue                         # the rest of the bed, or something else
         out.append(q)
         taken |= end
