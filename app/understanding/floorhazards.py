@@ -176,6 +176,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     found = [f for f in found if not f.type.startswith("ramp")
              or not near_steps[f.cells[:, 0], f.cells[:, 1]].any()]
     found += _possible_drops(a, p, claimed, flat, inside, h, n_deep)
+    found += _lower_seen_first(a, p, claimed, found, n_deep)
     a.context["floor_hazards"] = found
     a.context["structure_cells"] = claimed
     a.context["raised_top"] = raised_top
@@ -464,6 +465,70 @@ def _possible_drops(a: Analysis, p: FloorHazardParams, claimed: np.ndarray, flat
         else:
             continue
         out.append(FloorHazard("drop_off", cells, 0.0, {"possible": True, "evidence": evidence}))
+    return out
+
+
+def _lower_seen_first(a: Analysis, p: FloorHazardParams, claimed: np.ndarray,
+                      found: list[FloorHazard], n_deep: np.ndarray,
+                      bins: int = 720) -> list[FloorHazard]:
+    """Drops whose near edge lies where the sensor sees no floor at all: along a bearing, the
+    first thing seen is a lower level (a pit's far face, its bottom, the road beyond a kerb),
+    nothing nearer.
+
+    Below a high scanner the floor within a metre or two holds no return; a drop starting
+    there shows only its far side. A cell seen first on its bearing (within a cell of the
+    nearest seen one) whose returns ``lower_seen_m`` or more below the floor are two or more
+    and outnumber the floor's own is that evidence (``"lower"``: no floor return explains it;
+    the cells between the user and it hold nothing). The hazard is that cell and the
+    ``empty_run_cells`` unseen cells before it, its depth not known (height 0, possible).
+    Only within ``drop_range_m``, away from any hazard found already, across the rays at
+    least 30 cm (along them it is a shadow's side).
+    """
+    grid = a.grid
+    spec = grid.spec
+    res = spec.resolution
+    below = grid.below.ravel()
+    deep = (n_deep >= 2) & (n_deep > grid.floor.ravel())
+    if not deep.any():
+        return []
+    gx, gy = spec.centers()
+    x, y = gx.ravel(), gy.ravel()
+    d = np.hypot(x, y)
+    seen = np.flatnonzero((grid.cells.ravel() != UNKNOWN) | (below > 0)
+                          | (grid.low.ravel() > 0))
+    az = ((np.arctan2(y, x) + np.pi) * (bins / (2 * np.pi))).astype(np.int64) % bins
+    nearest = np.full(bins, np.inf)
+    np.minimum.at(nearest, az[seen], d[seen])
+    taken = claimed.copy()
+    for f in found:
+        taken[f.cells[:, 0], f.cells[:, 1]] = True
+    first = np.zeros(d.size, dtype=bool)
+    first[seen] = d[seen] <= nearest[az[seen]] + res
+    first &= deep & (d <= p.drop_range_m) & (d > 0.3) & ~grow(taken, 2 * p.merge_cells).ravel()
+    if not first.any():
+        return []
+    mask = first.reshape(spec.shape)
+    labels, count = components(grow(mask, p.edge_join_cells) if p.edge_join_cells else mask,
+                               diagonal=True)
+    ang = np.arctan2(gy, gx)
+    out = []
+    for k in range(count):
+        region = (labels == k) & mask
+        if not region.any():
+            continue
+        span = np.ptp(np.unwrap(np.sort(ang[region]))) * float(d.reshape(spec.shape)[region]
+                                                                 .mean())
+        if span < 0.3:
+            continue
+        rows, cols = np.nonzero(region)
+        dist = np.hypot(gx[rows, cols], gy[rows, cols])
+        uy, ux = gy[rows, cols] / dist, gx[rows, cols] / dist
+        band = [np.stack([rows, cols], axis=1)]
+        for step in range(1, p.empty_run_cells + 1):      # back toward the user, unseen
+            band.append(np.stack([np.round(rows - uy * step).astype(int),
+                                  np.round(cols - ux * step).astype(int)], axis=1))
+        out.append(FloorHazard("drop_off", np.concatenate(band), 0.0,
+                               {"possible": True, "evidence": "lower"}))
     return out
 
 

@@ -188,3 +188,21 @@ def test_sunken_floors_at_two_levels_side_by_side_are_two_hazards():
     one = scene_model(floor=[{"type": "step", "region": [2.5, 1.0, 4.0, 2.9], "height": -0.10},
                              {"type": "step", "region": [2.5, 3.1, 4.0, 5.0], "height": -0.11}])
     assert len(_of(one, "step_down")) == 1, one["hazards"]
+
+
+def test_a_pit_starting_below_a_high_scanners_reach_is_an_urgent_drop():
+    """A pit from 0.6 m ahead, the scanner 1.8 m up: no floor return lies within about 1.5 m,
+    so there is no floor edge to follow; the first thing seen on those bearings is the pit's
+    far side, below the floor. That is evidence: an urgent possible drop, near."""
+    m = scene_model(height=1.8, floor=[{"type": "drop_off", "region": [1.6, 1.5, 3.2, 4.5],
+                                        "depth": 1.0}])
+    drops = _of(m, "drop_off", "step_down", "stairs_down")
+    assert drops, m["hazards"]
+    near = min(drops, key=lambda h: h["distance"])
+    assert near["distance"] < 2.0 and abs(near["bearing_deg"]) < 20
+    assert near["evidence"] == "lower" and near["severity"] == "urgent"
+
+
+def test_the_same_room_without_the_pit_has_no_drop_below_a_high_scanner():
+    m = scene_model(height=1.8)
+    assert not _of(m, "drop_off", "step_down", "stairs_down"), m["hazards"]
