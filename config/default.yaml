@@ -208,12 +208,18 @@ analysis:
       # ... and lying this close to it (root mean square, metres): a step, a shadow's two
       # levels or a flight's treads fit no plane.
       ramp_fit_sd_m: 0.01
+      # ... and spread across the window at least this share of a full window's variance
+      # (the cells of a lidar's ring across it lie in a line, which fits any tilt).
+      ramp_spread_share: 0.25
       # A ramp holds at least this many sloped cells ...
       ramp_min_cells: 6
       # ... whose slopes point one way: their mean direction at least this long (1: all one).
       ramp_coherence: 0.8
       # ... and that run at least this far down the slope (metres).
       ramp_min_length_m: 0.5
+      # A ramp steeper than analysis.ramp_max_deg holds at least this many downsampled points
+      # a cell (the median of its cells): a sparse lidar's rings far off make steep slopes.
+      ramp_steep_returns: 2
       # A floor edge followed by nothing is a possible drop only when the floor runs up to it:
       # this many cells before it ...
       runup_cells: 4

@@ -45,9 +45,11 @@ class FloorHazardParams:
     ramp_window_cells: int = _rng(1, 10)           # a cell's slope: the plane this far round
     ramp_fill_share: float = _rng(0, 1)            # ... over this share of the cells seen
     ramp_fit_sd_m: float = _rng(0.001, 0.1)        # ... their heights this close to it
+    ramp_spread_share: float = _rng(0, 1)          # ... spread across this share of it
     ramp_min_cells: int = _rng(1, 1000)            # a ramp has this many sloped cells ...
     ramp_coherence: float = _rng(0, 1)             # ... that slope one way this closely
     ramp_min_length_m: float = _rng(0, 10)         # ... and run this far along it
+    ramp_steep_returns: float = _rng(0, 100)       # steeper than the floor: returns a cell
     runup_cells: int = _rng(1, 50)                 # floor cells before an edge: runs up to it
     runup_returns: int = _rng(1, 1000)             # ... each with this many floor returns
     runup_share: float = _rng(0, 1)                # ... along this share of the edge

@@ -45,7 +45,8 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
     flat, inside = spec.cells(cloud[:, :2])
     flat, cloud = flat[inside], cloud[inside]
     n, mean, sd = cell_stats(flat, cloud[:, 2], size)
-    surface = ((n >= 1) & (sd < fp.flat_sd_m)).reshape(spec.shape)
+    n = n.reshape(spec.shape)
+    surface = (n >= 1) & (sd < fp.flat_sd_m).reshape(spec.shape)
     z = np.where(surface, mean.reshape(spec.shape), 0.0)
     # only where a surface lies off the floor, over at least ramp_min_cells cells, can a ramp
     # be (its top may meet the floor)
@@ -66,13 +67,14 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
     gx, gy = spec.centers()
     with np.errstate(invalid="ignore", divide="ignore"):
         px, py = (np.where(surface, (np.bincount(flat, weights=cloud[:, i], minlength=size)
-                                     / n).reshape(spec.shape), g)
+                                     / n.ravel()).reshape(spec.shape), g)
                   for i, g in ((0, gx), (1, gy)))
     slope = np.full((2, *spec.shape), np.nan)
     rms = np.full(spec.shape, np.inf)
     seen = np.zeros(spec.shape)
     slope[:, box[0], box[1]], rms[box], seen[box] = _local_planes(
-        surface[box], px[box], py[box], z[box], r)
+        surface[box], px[box], py[box], z[box], r,
+        fp.ramp_spread_share * r * (r + 1) / 3 * spec.resolution ** 2)
     grad = np.hypot(slope[0], slope[1])
     window = (2 * r + 1) ** 2
     with np.errstate(invalid="ignore"):
@@ -138,6 +140,8 @@ def find_ramps(a: Analysis, cfg: AnalysisConfig, fp: FloorHazardParams, claimed:
         pts = returns[near[mask.ravel()[near_cell]]]
         if not _continuous(pts[:, :2] @ downhill):
             continue                                # strips along stair nosings: no slope
+        if tilt > cfg.ramp_max_deg and np.median(n[sub][mask_s]) < fp.ramp_steep_returns:
+            continue                                # too steep for so few returns a cell
         if tilt > cfg.ramp_max_deg:
             along, up = pts[:, :2] @ downhill, pts[:, 2]
             if any(f is not None and f.steps >= 2
@@ -183,10 +187,12 @@ def _box(values: np.ndarray, r: int) -> np.ndarray:
 
 
 def _local_planes(seen: np.ndarray, gx: np.ndarray, gy: np.ndarray, z: np.ndarray,
-                  r: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                  r: int, spread_m2: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The least-squares plane through the seen cells' heights ``z`` around every cell (``r``
     cells each way): its slope ``(dz/dx, dz/dy)`` (shape ``(2, R, C)``), the root mean square
-    of the heights about it, and how many cells it was fitted to."""
+    of the heights about it (infinite where the cells spread less than ``spread_m2``, a
+    variance in square metres, across their narrowest way), and how many cells it was
+    fitted to."""
     # about the middle of the cells (the sums stay small)
     x0, y0 = float(gx.mean()), float(gy.mean())
     x, y = np.where(seen, gx - x0, 0.0), np.where(seen, gy - y0, 0.0)
@@ -202,7 +208,9 @@ def _local_planes(seen: np.ndarray, gx: np.ndarray, gy: np.ndarray, z: np.ndarra
         cyz = syz * inv - my * mz
         czz = szz * inv - mz * mz
         det = cxx * cyy - cxy * cxy
-        ok = det > 1e-12
+        # the cells spread both ways (a lidar's ring across the window is a line: no plane)
+        least = (cxx + cyy) / 2 - np.sqrt(((cxx - cyy) / 2) ** 2 + cxy * cxy)
+        ok = (det > 1e-12) & (least >= spread_m2)
         det = np.where(ok, det, np.nan)
         sx = (cyy * cxz - cxy * cyz) / det
         sy = (cxx * cyz - cxy * cxz) / det

@@ -123,3 +123,16 @@ def test_a_level_floor_with_furniture_holds_no_ramp():
                                       {"class": "table", "position": [4.5, 4.0]},
                                       {"class": "bench", "position": [2.5, 4.5], "yaw": 30}]})
     assert not _of(m, "ramp_down", "ramp_up"), m["hazards"]
+
+
+def test_cells_in_a_line_fit_no_plane():
+    """A lidar's ring crossing a window is a line of cells: any tilt fits it, so no slope is
+    read there (its fit is infinitely bad), while the same cells filling the window fit."""
+    gx, gy = _grid()
+    z = 0.3 * gx
+    line = np.zeros(gx.shape, dtype=bool)
+    line[10, :] = True
+    _, rms, _ = _local_planes(line, gx, gy, np.where(line, z, 0.0), 2, 0.005)
+    assert np.all(np.isinf(rms[10, 3:-3]))
+    _, rms, _ = _local_planes(np.ones(gx.shape, dtype=bool), gx, gy, z, 2, 0.005)
+    assert np.all(rms[3:-3, 3:-3] < 1e-6)
