@@ -330,7 +330,8 @@ analysis:
       wardrobe_height_m: 2.05
       # ... or this long (metres) is a wardrobe; else a cupboard.
       wardrobe_length_m: 1.5
-      # A night stand has at least this share of its returns on its sides ...
+      # A small cabinet (a box; beside a bed's head, a night stand) has at least this share
+      # of its returns on its sides ...
       nightstand_sides: 0.2
       # ... covering at least this share of its length (a side table's legs cover little).
       nightstand_cover: 0.7

@@ -293,7 +293,8 @@ def classify(s: Shape, planar: bool = False,
         return "unknown", 0.3         # only the top of a small thing seen: it cannot tell
     if 0.42 <= H <= 0.7 and L <= 0.6 and W >= 0.3 and not s.round and s.top_share >= 0.3 \
             and s.mid_share >= p.nightstand_sides and s.mid_cover >= p.nightstand_cover:
-        return "nightstand", 0.5      # a small cabinet: solid sides and a flat top
+        return "box", 0.5             # a small cabinet, solid sides and a flat top: a night
+                                      # stand only beside a bed's head (above)
     if 0.6 <= H <= 0.9 and L >= 0.5 and W <= 0.15 and s.top_share >= 0.3:
         return "table", 0.45          # a table top's edge, seen from its own height
     if 0.35 <= H <= 0.6 and L >= 0.7 and W <= 0.5:

@@ -41,10 +41,11 @@ def test_a_wardrobe_only_when_higher_or_longer_than_any_cupboard(p):
     assert ob.classify(replace(cabinet, length=1.8), p=p)[0] == "wardrobe"
 
 
-def test_a_night_stand_has_solid_sides_a_side_table_legs(p):
+def test_a_night_stand_stands_beside_a_bed_alone_it_is_a_box(p):
     stand = replace(BASE, length=0.45, width=0.4, height=0.55, top_share=0.45, mid_share=0.35,
                     mid_cover=0.95)
-    assert ob.classify(stand, p=p)[0] == "nightstand"
+    assert ob.classify(replace(stand, beside="bed"), p=p)[0] == "nightstand"
+    assert ob.classify(stand, p=p)[0] == "box"
     assert ob.classify(replace(stand, mid_cover=0.3), p=p)[0] != "nightstand"
 
 
