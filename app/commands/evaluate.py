@@ -157,7 +157,12 @@ def totals(per_scene: list[dict[str, Any]]) -> dict[str, Any]:
                if s["floor"]["height_error_m"] is not None]
     normals = [s["floor"]["normal_error_deg"] for s in per_scene
                if s["floor"]["normal_error_deg"] is not None]
+    seen = [s["floor"] for s in per_scene if s["floor"].get("in_sight", True)]
     out["floor"] = {"found": len(heights),
+                    "right": sum(1 for s in per_scene if s["floor"].get("right")),
+                    "in_sight": len(seen),
+                    "found_in_sight": sum(1 for f in seen if f["height_error_m"] is not None),
+                    "right_in_sight": sum(1 for f in seen if f.get("right")),
                     "max_height_error_m": max(heights) if heights else None,
                     "max_normal_error_deg": max(normals) if normals else None}
     for k in ("obstacle_recall", "walkable_recall", "walkable_precision"):
@@ -174,7 +179,8 @@ def lines_for(s: dict[str, Any]) -> list[str]:
     f, g = s["floor"], s["grid"]
     out = [f"Scene: {s['scene']} ({s['path']}), analysed in {s['analysis_ms']:.0f} milliseconds"]
     if f["height_error_m"] is None:
-        out.append("  floor: not found")
+        out.append("  floor: not found" + ("" if f.get("in_sight", True)
+                                           else " (out of sight: too few ideal returns on it)"))
     else:
         out.append(f"  floor: height error {f['height_error_m'] * 100:.1f} centimetres, normal "
                    f"error {f['normal_error_deg']:.2f} degrees")
@@ -241,9 +247,12 @@ def print_totals(t: dict[str, Any]) -> None:
     if f["found"]:
         print(f"  floor found in {f['found']} of {t['scenes']}, largest height error "
               f"{100 * f['max_height_error_m']:.1f} centimetres, largest normal error "
-              f"{f['max_normal_error_deg']:.2f} degrees")
+              f"{f['max_normal_error_deg']:.2f} degrees; right (within 10 centimetres and 5 "
+              f"degrees) in {f['right']}")
     else:
         print(f"  floor found in none of {t['scenes']}")
+    print(f"  floor in sight in {f['in_sight']} of {t['scenes']} scenes: found in "
+          f"{f['found_in_sight']}, right in {f['right_in_sight']}")
     for key in ("walls", "doors", "windows", "hazards", "objects"):
         a = t[key]
         extra = ""

@@ -3,7 +3,9 @@
 Matching rules (also printed by ``guidedog evaluate --help``):
 
 - floor: the error of the scanner height (metres) and the angle between the found and the true
-  floor normal (degrees).
+  floor normal (degrees); right when within 0.1 metres and 5 degrees. The floor is in sight
+  when the ideal scan holds at least 50 returns on it (a lidar whose lowest beams all meet the
+  walls sees none); the floor is also counted over the scenes where it is in sight.
 - walls: a true wall whose part the scanner sees is at least 1 metre long is found when a found
   wall lies along it: both found endpoints within 0.2 metres of the true wall's line,
   directions within 5 degrees, and the found segment covering at least half of the seen part.
@@ -52,6 +54,8 @@ from app.analysis.grid import HAZARD, OBSTACLE, UNKNOWN, WALKABLE, GridSpec
 from app.vocabulary import FAMILY, HazardItem, WallItem
 
 HAZARD_RANGE_M = 6.0
+FLOOR_RIGHT_M = 0.1          # a found floor is right within this height error ...
+FLOOR_RIGHT_DEG = 5.0        # ... and this angle to the true normal
 # a true class and the found classes that also count as right
 CLASS_ALSO = {"wardrobe": ("cupboard",), "nightstand": ("cupboard",), "bag": ("box",),
               "shoes": ("box",)}
@@ -247,16 +251,25 @@ def score_grid(model: dict[str, Any], true_cells: np.ndarray, spec: GridSpec) ->
             "walkable_precision": share(true_walk, found_walk & known)}
 
 
-def score(model: dict[str, Any], truth: dict[str, Any], spec: GridSpec) -> dict[str, Any]:
-    """Every figure for one scene."""
-    floor: dict[str, float | None] = {"height_error_m": None, "normal_error_deg": None}
+def score_floor(model: Mapping[str, Any], truth: Mapping[str, Any]) -> dict[str, Any]:
+    """The found floor against the true one: its height and normal errors, whether it is right
+    (within ``FLOOR_RIGHT_M`` and ``FLOOR_RIGHT_DEG``) and whether the floor is in sight."""
+    floor: dict[str, Any] = {"height_error_m": None, "normal_error_deg": None,
+                             "right": False, "in_sight": bool(truth.get("floor_in_sight", True))}
     if model["floor"] is not None:
         floor["height_error_m"] = round(abs(model["sensor_height"] - truth["sensor_height"]), 4)
         n = np.asarray(model["floor"]["normal_sensor"])
         t = np.asarray(truth["floor_normal_sensor"])
         cos = float(np.clip(n @ t / np.linalg.norm(n) / np.linalg.norm(t), -1, 1))
         floor["normal_error_deg"] = round(math.degrees(math.acos(cos)), 3)
-    return {"floor": floor,
+        floor["right"] = bool(floor["height_error_m"] <= FLOOR_RIGHT_M
+                              and floor["normal_error_deg"] <= FLOOR_RIGHT_DEG)
+    return floor
+
+
+def score(model: dict[str, Any], truth: dict[str, Any], spec: GridSpec) -> dict[str, Any]:
+    """Every figure for one scene."""
+    return {"floor": score_floor(model, truth),
             "walls": score_walls(model["walls"], truth["walls"]),
             "doors": score_openings(model["doors"], truth["doors"], with_state=True),
             "windows": score_openings(model["windows"], truth["windows"], with_state=False),

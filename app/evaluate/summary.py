@@ -91,6 +91,14 @@ def summarise(per_scene: list[dict[str, Any]], failed: list[dict[str, str]] | No
     return {"scenes": n, "kinds": kind_rows(per_scene),
             "floor_found": _rate(sum(1 for s in per_scene
                                      if s["floor"]["height_error_m"] is not None), n),
+            "floor_found_in_sight": _rate(
+                sum(1 for s in per_scene if s["floor"].get("in_sight", True)
+                    and s["floor"]["height_error_m"] is not None),
+                sum(1 for s in per_scene if s["floor"].get("in_sight", True))),
+            "floor_right_in_sight": _rate(
+                sum(1 for s in per_scene if s["floor"].get("in_sight", True)
+                    and s["floor"].get("right")),
+                sum(1 for s in per_scene if s["floor"].get("in_sight", True))),
             "false_hazards": per(each("hazards", "false")),
             "false_urgent": per(each("hazards", "false_urgent")),
             "missed_drops": per([len(s["hazards"].get("missed_drops", [])) for s in per_scene]),
@@ -116,6 +124,8 @@ def summary_lines(s: dict[str, Any], title: str) -> list[str]:
     warnings, the missed drops by scene and the duplicates."""
     out = [f"{title}, {s['scenes']} scenes:"]
     out.append(f"  floor found: {_pc(s['floor_found'])}")
+    out.append(f"  floor found where in sight: {_pc(s['floor_found_in_sight'])}; right (within "
+               f"10 centimetres and 5 degrees): {_pc(s['floor_right_in_sight'])}")
     for row in s["kinds"]:
         line = f"  {row['kind'].strip()}: recall {_pc(row['recall'])}"
         if row["precision"]["n"]:

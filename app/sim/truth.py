@@ -31,6 +31,8 @@ LOW_OBSTACLE_MAX_M = 0.35        # an object up to this high is also a low-obsta
 SEEN_MIN_RETURNS = 10            # an object hit by fewer ideal returns is out of sight: a speck
                                  # that no scan can tell from noise (none so seen is ever found)
 FLOOR_LABELS = ("floor",)
+FLOOR_SEEN_MIN_RETURNS = 50      # a floor hit by fewer ideal returns is out of sight (a sensor
+                                 # whose lowest beams all meet the walls sees none of it)
 SURFACE_LABELS = ("floor", "stairs", "step", "ramp", "drop_off", "ceiling")
 GROUND_LABELS = ("floor", "stairs", "step", "ramp", "drop_off")
 OBJECT_LIKE = ("box", "bin", "chair", "table", "desk", "sofa", "cupboard", "shelf", "lamp",
@@ -290,7 +292,10 @@ def ground_truth(sim: Simulator, cfg: AnalysisConfig) -> dict[str, Any]:
         obj["seen"] = bool(np.count_nonzero(instance == f"object-{k}") >= SEEN_MIN_RETURNS)
     rot, _ = pose_matrix(pose)
     normal_sensor = rot.T @ np.array([0.0, 0.0, 1.0])
-    return {"walls": walls, "doors": doors, "windows": windows, "hazards": hazards,
+    floor_returns = int(np.count_nonzero(np.isin(sim.labels[part], FLOOR_LABELS)))
+    return {"floor_returns": floor_returns,
+            "floor_in_sight": floor_returns >= FLOOR_SEEN_MIN_RETURNS,
+            "walls": walls, "doors": doors, "windows": windows, "hazards": hazards,
             "objects": objects, "sensor_height": pose.height,
             "floor_normal_sensor": [round(float(v), 6) for v in normal_sensor],
             "ceiling_height": scene.room.height if scene.room and scene.room.ceiling else None,

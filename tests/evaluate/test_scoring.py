@@ -76,3 +76,17 @@ def test_grid_recall_and_precision_cell_by_cell():
     assert s["obstacle_recall"] == 1.0                  # the hazard cell counts as blocked
     assert s["walkable_precision"] == 1.0
     assert ord("!") == HAZARD
+
+
+def test_the_floor_is_right_within_ten_centimetres_and_five_degrees_and_scored_in_sight():
+    truth = {"sensor_height": 1.0, "floor_normal_sensor": [0.0, 0.0, 1.0], "floor_in_sight": True}
+    model = {"floor": {"normal_sensor": [0.0, 0.0, 1.0]}, "sensor_height": 1.05}
+    got = scoring.score_floor(model, truth)
+    assert got["right"] and got["in_sight"] and got["height_error_m"] == 0.05
+    model["sensor_height"] = 1.2
+    assert not scoring.score_floor(model, truth)["right"]
+    model["sensor_height"] = 1.0
+    model["floor"] = {"normal_sensor": [0.0, np.sin(np.radians(8)), np.cos(np.radians(8))]}
+    assert not scoring.score_floor(model, truth)["right"]
+    none = scoring.score_floor({"floor": None}, {**truth, "floor_in_sight": False})
+    assert none["height_error_m"] is None and not none["right"] and not none["in_sight"]

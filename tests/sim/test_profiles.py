@@ -147,3 +147,16 @@ def test_glass_doors_pass_most_beams(cfg, tmp_path):
     real = Simulator(load_scene(p), cfg.scanner, profile=get_profile("utm30lx-real")).scan(0)
     assert np.count_nonzero(plain.labels == "door") == 0                # glass passes
     assert 0 < np.count_nonzero(real.labels == "door") < 2000           # a few come back
+
+
+def test_the_floor_is_out_of_sight_where_a_lidar_s_lowest_beams_meet_the_walls(cfg):
+    """Development seed 0 is a room where all of a 16-beam lidar's rings hit the walls: its
+    ideal scan holds no floor return, so evaluate scores no floor there; the laser sees it."""
+    from app.sim.generate import generated_scene
+
+    scene = generated_scene(0)
+    ring = ground_truth(Simulator(scene, cfg.scanner, profile=get_profile("lidar16")),
+                        cfg.analysis)
+    laser = ground_truth(Simulator(scene, cfg.scanner), cfg.analysis)
+    assert ring["floor_returns"] < 50 and not ring["floor_in_sight"]
+    assert laser["floor_returns"] > 1000 and laser["floor_in_sight"]
