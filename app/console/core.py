@@ -521,9 +521,16 @@ class SessionCore:
                   distance=hazard.get("distance"), text=text, priority=priority)
 
     def _call_out_hazards(self, hazards: list[dict[str, Any]]) -> None:
+        """The first callout of a scan's hazards, brief. A warning is never cut, so only the
+        urgent ones (or, when none is, the first) are said as warnings; the others follow as
+        information, which a key cuts: a key pressed meanwhile waits for one short line, not
+        for every hazard in the room (they stay on ``h``)."""
         hazards = [h for h in hazards if h.get("severity", "warning") in ("urgent", "warning")]
-        for hazard in hazards[:AUTO_HAZARDS]:   # short: a key pressed meanwhile waits
-            self.warn(hazard, priority_of(hazard), brief=True)
+        hazards = hazards[:AUTO_HAZARDS]
+        urgent = [h for h in hazards if h.get("severity") == "urgent"]
+        first = urgent or hazards[:1]
+        for hazard in hazards:
+            self.warn(hazard, priority_of(hazard) if hazard in first else "info", brief=True)
 
     def _say_alerts(self, alerts: list[Alert]) -> None:
         for a in alerts:

@@ -42,3 +42,26 @@ def test_the_warnings_said_at_the_start_take_at_most_3_seconds(scene):
     assert sum(estimate_duration_s(w, 175) for w in warnings) <= SAY_WITHIN_S, warnings
     assert not any("steps" in w for w in warnings)
     s.close("test", wait_s=0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 19])
+def test_with_several_hazards_only_the_urgent_or_the_first_is_a_warning(seed, tmp_path):
+    """Development scenes with three hazards at the start: the first callout holds one line
+    a key must wait for (the urgent one, or the first when none is); the others are said too,
+    as information a key cuts."""
+    from app.sim.generate import generate_scene, scene_text
+
+    path = tmp_path / f"generated-{seed}.yaml"
+    path.write_text(scene_text(generate_scene(seed)), encoding="utf-8")
+    events: list[tuple[str, dict]] = []
+    cfg = load_config(overrides={"speech": {"backend": "none"}})
+    s = build_session(cfg, str(path), printer=lambda _l: None,
+                      on_event=lambda t, **f: events.append((t, f)))
+    s.start()
+    said = [f for t, f in events if t == "warning"]
+    s.close("test", wait_s=0)
+    assert len(said) >= 2, said
+    kept = [f["text"] for f in said if f["priority"] in ("urgent", "warning")]
+    assert len(kept) == 1 and said[0]["priority"] in ("urgent", "warning")
+    assert all(f["priority"] == "info" for f in said[1:])
+    assert sum(estimate_duration_s(w, 175) for w in kept) <= SAY_WITHIN_S, kept
