@@ -32,7 +32,7 @@ from app.understanding.floorlevels import (
     touching,
 )
 from app.understanding.kerbs import find_kerbs, is_slope
-from app.understanding.params import FloorHazardParams, detector_params
+from app.understanding.params import FloorHazardParams, analysis_params
 from app.understanding.ramps import find_ramps
 from app.understanding.regions import cell_outline, cell_stats, components, grow, zbuffer
 
@@ -46,11 +46,7 @@ def detect_floor_hazards(a: Analysis, cfg: AnalysisConfig) -> None:
     spec = grid.spec
     size = spec.shape[0] * spec.shape[1]
     assert a.full_user_points is not None       # the pipeline sets it before detectors
-    # the checked parameters, once per analysis (the other detectors read them there too)
-    params = a.context.get("detector_params")
-    if params is None:
-        params = a.context["detector_params"] = detector_params(cfg)
-    p = params.floor_hazards
+    p = analysis_params(a.context, cfg).floor_hazards
     # only returns below the highest height any rule reads (the ceiling's and the upper
     # walls' are many and tell nothing here)
     top = max(p.ceiling_free_m, cfg.z_max_m, p.raised_band_m, 0.5)

@@ -22,7 +22,7 @@ import numpy as np
 from app.analysis.geometry2d import nearest_in_polygon, placed, point_in_polygon
 from app.analysis.result import Analysis
 from app.config import AnalysisConfig
-from app.understanding.params import ObjectParams, detector_params
+from app.understanding.params import ObjectParams, analysis_params, detector_params
 from app.understanding.regions import grow, zbuffer
 from app.vocabulary import ObjectClass
 
@@ -336,10 +336,7 @@ def _desk_like(s: Shape) -> bool:
 
 def detect_objects(a: Analysis, cfg: AnalysisConfig) -> None:
     """Add ``objects`` to the model, and low obstacles and overhangs to the hazards' inputs."""
-    params = a.context.get("detector_params")
-    if params is None:                      # checked once an analysis, shared by detectors
-        params = a.context["detector_params"] = detector_params(cfg)
-    p = params.objects
+    p = analysis_params(a.context, cfg).objects
     obj, obj_plane = _object_returns(a, cfg, p)
     found: list[tuple[dict[str, Any], list[tuple]]] = []
     if len(obj) >= MIN_POINTS:

@@ -20,7 +20,7 @@ from app.analysis.geometry2d import placed
 from app.analysis.result import Analysis
 from app.analysis.walls import WallSegment
 from app.config import AnalysisConfig
-from app.understanding.params import OpeningParams, detector_params
+from app.understanding.params import OpeningParams, analysis_params
 from app.understanding.regions import ZBuffer, zbuffer
 
 BIN_M = 0.05
@@ -236,10 +236,7 @@ def detect_openings(a: Analysis, cfg: AnalysisConfig) -> None:
 
 def _params(a: Analysis, cfg: AnalysisConfig) -> OpeningParams:
     """The openings' parameters, checked once an analysis (its context keeps them)."""
-    params = a.context.get("detector_params")
-    if params is None:
-        params = a.context["detector_params"] = detector_params(cfg)
-    return params.openings
+    return analysis_params(a.context, cfg).openings
 
 
 def _sill_across(counts: np.ndarray) -> bool:

@@ -12,6 +12,7 @@ place the numbers live.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from app.config import AnalysisConfig, _rng, build_section, plain
 
@@ -133,3 +134,12 @@ def detector_params(cfg: AnalysisConfig) -> DetectorParams:
             line naming ``analysis.detectors.<group>.<key>``.
     """
     return build_section(DetectorParams, plain(cfg.detectors), "analysis.detectors")
+
+
+def analysis_params(context: dict[str, Any], cfg: AnalysisConfig) -> DetectorParams:
+    """The checked parameter groups, checked once an analysis: the first detector to ask
+    keeps them in the analysis's ``context`` for the others (about a millisecond a check)."""
+    params = context.get("detector_params")
+    if params is None:
+        params = context["detector_params"] = detector_params(cfg)
+    return params
