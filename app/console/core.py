@@ -528,9 +528,10 @@ class SessionCore:
         hazards = [h for h in hazards if h.get("severity", "warning") in ("urgent", "warning")]
         hazards = hazards[:AUTO_HAZARDS]
         urgent = [h for h in hazards if h.get("severity") == "urgent"]
-        first = urgent or hazards[:1]
+        first = {id(h) for h in (urgent or hazards[:1])}
         for hazard in hazards:
-            self.warn(hazard, priority_of(hazard) if hazard in first else "info", brief=True)
+            self.warn(hazard, priority_of(hazard) if id(hazard) in first else "info",
+                      brief=True)
 
     def _say_alerts(self, alerts: list[Alert]) -> None:
         for a in alerts:
